@@ -1,0 +1,53 @@
+# One virtual environment (.venv) holds everything; every target creates it when absent.
+# torch is pinned first so that pytorch-kinematics' open "torch" requirement finds the
+# CPU build already installed and pulls nothing more.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+TORCH  := torch==2.13.0
+
+.PHONY: help venv test study book notebooks student lab bench clean
+
+help:
+	@echo "make book       execute every notebook and build the static HTML book (build/book/)"
+	@echo "make test       unit tests, notebooks under nbval, and the browser checks"
+	@echo "make study      print the Table 2 study and write build/convergence.png"
+	@echo "make notebooks  re-execute the notebooks in place (refresh committed outputs)"
+	@echo "make student    write build/student/: the notebooks without their solutions"
+	@echo "make lab        open JupyterLab on notebooks/"
+	@echo "make bench      run the benchmarks (side-by-side figures, no assertions)"
+
+venv: $(STAMP)
+
+$(STAMP): pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet $(TORCH)
+	$(PY) -m pip install --quiet -e '.[notebooks,robot,dev]'
+	$(PY) -m ipykernel install --sys-prefix --name python3 >/dev/null
+	touch $@
+
+test: $(STAMP)
+	$(PY) -m pytest tests notebooks --nbval-lax
+
+study: $(STAMP)
+	$(VENV)/bin/apbi-lite study --plot build/convergence.png
+
+book: $(STAMP)
+	$(PY) -m apbi_lite.book build notebooks build/book
+
+notebooks: $(STAMP)
+	$(PY) -m apbi_lite.book execute notebooks
+
+student: $(STAMP)
+	$(PY) -m apbi_lite.book student notebooks build/student
+
+lab: $(STAMP)
+	$(VENV)/bin/jupyter lab notebooks
+
+bench: $(STAMP)
+	$(PY) -m benchmarks
+
+clean:
+	rm -rf build

@@ -1,0 +1,8 @@
+"""apbi-lite: the model, algorithm and study of Adaptive Point-Based Value Iteration (APBI).
+
+The paper's continuous-state POMDP for goal-directed imitation (sections 4-5) as a small
+package: the task (Table 1), the Gaussian belief/reward/observation functions
+(Definitions 3-4), Algorithms 1-4 (literal and vectorised), exact references, and the
+sample-count study behind Table 2. The robot arm (torch, pytorch-kinematics, meshcat)
+lives in ``apbi_lite.robot`` and is imported only when used.
+"""

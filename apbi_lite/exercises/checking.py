@@ -1,0 +1,50 @@
+"""How an exercise is checked: run the student's answer, compare with the reference, and
+say specifically what is wrong.
+
+A notebook exercise is a stub the student fills in (it raises ``NotImplementedError``
+until then), a folded solution cell that ``make student`` removes, and a call to a check
+function that returns a :class:`Feedback`. A check never raises: an unfinished stub is
+reported as "not done yet", an exception in the answer as what it raised.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+
+@dataclass
+class Feedback:
+    """The verdict on one exercise: ``done`` once the stub is filled in, ``passed`` when
+    every comparison held; ``messages`` says what was checked or what is wrong."""
+
+    exercise: str
+    done: bool
+    passed: bool
+    messages: list[str] = field(default_factory=list)
+
+    def __str__(self) -> str:
+        if not self.done:
+            head = f"{self.exercise}: not done yet"
+        elif self.passed:
+            head = f"{self.exercise}: correct"
+        else:
+            head = f"{self.exercise}: not quite"
+        return "\n".join([head, *(f"  - {m}" for m in self.messages)])
+
+    def _repr_pretty_(self, printer, cycle) -> None:  # IPython shows the text, not the repr
+        printer.text(str(self))
+
+
+def run_check(exercise: str, compare: Callable[[], list[str]], passed_note: str = "") -> Feedback:
+    """Run ``compare`` (which calls the student's code and returns a list of problems,
+    empty when all is right) and turn what happens into a :class:`Feedback`."""
+    try:
+        problems = compare()
+    except NotImplementedError:
+        return Feedback(exercise, False, False, ["replace the `raise NotImplementedError` with your answer"])
+    except Exception as exc:  # the student's code failed: say how, do not raise
+        return Feedback(exercise, True, False, [f"your code raised {type(exc).__name__}: {exc}"])
+    if problems:
+        return Feedback(exercise, True, False, problems)
+    return Feedback(exercise, True, True, [passed_note] if passed_note else [])
