@@ -1,0 +1,44 @@
+"""Gaussian functions: the paper's belief, reward and observation functions (Definition 4).
+
+Every function the model uses is a normal density built from a two-valued sensor input
+{P_min, P_max} (Definition 3): the mean is the interval's midpoint, the standard
+deviation follows a sigma rule (:mod:`apbi_lite.readings`). The closed forms here,
+the product of two Gaussians and a Gaussian's mass over an interval, are what the exact
+reference (:mod:`apbi_lite.references`) is built from.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.special import ndtr
+
+SQRT_2PI = float(np.sqrt(2.0 * np.pi))
+
+
+def pdf(u, mean, sd):
+    """Normal density N(u; mean, sd^2), broadcasting over arrays (Definition 4)."""
+    z = (np.asarray(u, dtype=float) - mean) / sd
+    return np.exp(-0.5 * z * z) / (sd * SQRT_2PI)
+
+
+def from_interval(lo, hi, divisor: float):
+    """Mean and standard deviation of the Gaussian for a sensor interval [lo, hi]:
+    the midpoint, and the width divided by ``divisor`` (the sigma rule's)."""
+    lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+    return (lo + hi) / 2.0, (hi - lo) / divisor
+
+
+def product(m1, s1, m2, s2):
+    """N(x; m1, s1^2) N(x; m2, s2^2) = scale * N(x; m, s^2); returns (scale, m, s).
+
+    scale = N(m1; m2, s1^2 + s2^2), 1/s^2 = 1/s1^2 + 1/s2^2, m = s^2 (m1/s1^2 + m2/s2^2).
+    """
+    v1, v2 = np.square(s1), np.square(s2)
+    scale = pdf(m1, m2, np.sqrt(v1 + v2))
+    v = v1 * v2 / (v1 + v2)
+    return scale, v * (m1 / v1 + m2 / v2), np.sqrt(v)
+
+
+def mass(mean, sd, lo, hi):
+    """The probability N(mean, sd^2) gives to [lo, hi]: the integral of ``pdf`` there."""
+    return ndtr((hi - mean) / sd) - ndtr((lo - mean) / sd)

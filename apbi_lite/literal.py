@@ -1,0 +1,110 @@
+"""Algorithms 1-4 of the paper, transcribed line by line with plain loops.
+
+For teaching (notebook 03 prints what it does) and as the test oracle of the vectorised
+:mod:`apbi_lite.algorithm`: the two must pick the same samples. Comments give the
+paper's line numbers. Deliberately slow: for n samples it evaluates the backup n times
+per horizon and observation, as Algorithm 3 line 2 does, so it costs O(n^2).
+
+Horizons count down as in Algorithm 1: h = H is the first axis (x), h = 1 the last (z),
+and the backup of horizon h reads horizon h - 1; horizon 1 has nothing after it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+from .readings import DEFAULT, Reading
+from .task import Task
+
+
+def gaussian_function(interval: tuple[float, float], divisor: float) -> Callable[[float], float]:
+    """Definitions 3-4: the Gaussian whose mean is the interval's midpoint."""
+    mu = (interval[0] + interval[1]) / 2
+    sigma = (interval[1] - interval[0]) / divisor
+    return lambda u: 1 / (sigma * math.sqrt(2 * math.pi)) * math.exp(-((u - mu) ** 2) / (2 * sigma**2))
+
+
+@dataclass
+class Trace:
+    """What the run did: per horizon and observation, alpha' and the V values."""
+
+    rows: list[dict] = field(default_factory=list)
+
+
+def apbi_literal(task: Task, samples: Sequence[Sequence[float]], reading: Reading = DEFAULT,
+                 trace: Trace | None = None) -> tuple[list[float], list[list[float]]]:
+    """Run Algorithms 1-4 on the given samples (one list per axis).
+
+    Returns the picked sample per axis and, per axis, the value V of every sample
+    (combined over observations as the reading says). With ``trace`` given, each call
+    of PBViteration appends a row with h, the axis, o, alpha' and V.
+    """
+    H = len(task.axes)
+    axis = {h: task.axes[H - h] for h in range(1, H + 1)}  # horizon h -> its axis
+    U = {h: list(samples[H - h]) for h in range(1, H + 1)}
+    O = range(len(task.observers))
+    gamma = task.gamma
+    R = {h: gaussian_function(task.main[axis[h]], reading.sigma_divisor) for h in U}
+    B = {(h, o): gaussian_function(task.observers[o][axis[h]], reading.sigma_divisor) for h in U for o in O}
+
+    def R_hor(h, u):  # reward function: the main sensor's Gaussian (Definition 4)
+        return R[h](u)
+
+    def b(h, u, o):  # belief function of observation o (Definition 4)
+        return B[h, o](u)
+
+    def Z(h, u, o):  # observation function: "the same formulation with belief function"
+        return B[h, o](u)
+
+    def T():  # section 4.2: the transition to the chosen next sample "is always equal to 1"
+        return 1.0
+
+    def back(h, U, o):  # Algorithm 4
+        if h - 1 == 0:
+            return 0.0  # the last horizon has no next one
+        alpha_ = 0.0  # line 2
+        for u in U[h - 1]:  # line 3
+            term = R_hor(h - 1, u) * T() * Z(h - 1, u, o)
+            alpha_ = max(alpha_, term) if reading.backup == "max" else term + alpha_  # line 4
+        return alpha_ / len(U[h - 1]) if reading.backup == "mean" else alpha_  # line 6
+
+    def calcVal(h, u, U, o):  # Algorithm 3
+        alpha_ = back(h, U, o)  # line 2
+        return R_hor(h, u) + gamma * alpha_  # lines 3-4
+
+    V_hor = {h: -1.0 for h in U}  # "initially set to be -1"
+    state_hor: dict[int, float] = {}
+    V_total = {h: [0.0] * len(U[h]) for h in U}  # Definition 6's sum over o
+
+    def PBViteration(h, U, o):  # Algorithm 2
+        alpha, V = {}, [0.0] * len(U[h])
+        for i, u in enumerate(U[h]):  # line 2
+            alpha[i] = calcVal(h, u, U, o)  # line 3
+            V[i] = b(h, u, o) * alpha[i]  # line 4
+        if trace is not None:
+            trace.rows.append({"h": h, "axis": axis[h], "o": o, "alpha_next": back(h, U, o), "V": list(V)})
+        if reading.observations == "sum":  # Definition 6: add this observation's V, and
+            V_total[h] = [t + v for t, v in zip(V_total[h], V)]  # decide once all are in
+            if o != O[-1]:
+                return state_hor.get(h)
+            V = V_total[h]
+        else:
+            V_total[h] = [max(t, v) for t, v in zip(V_total[h], V)]
+        V_max = max(V)  # line 6
+        s_ = U[h][V.index(V_max)]  # line 7: the first sample reaching the max
+        if V_max > V_hor[h]:  # line 8
+            state_hor[h] = s_  # line 9
+            V_hor[h] = V_max  # line 10
+        return state_hor[h]  # line 12
+
+    for o in O:  # Algorithm 1, line 3
+        h = H  # each observation runs every horizon again
+        while h != 0:  # line 4
+            PBViteration(h, U, o)  # line 5
+            h = h - 1  # line 6
+
+    policy = [state_hor[H - a] for a in range(H)]
+    values = [V_total[H - a] for a in range(H)]
+    return policy, values

@@ -1,0 +1,79 @@
+"""Where the samples come from: the sampling boundary and uniform sampling (Definitions 1-2).
+
+APBI replaces each horizon's continuous state by a set of samples: "The set of samples
+U_n will act as the substitute of continuous states" (section 4.2). Draws are seeded
+(``numpy.random.default_rng(seed)``) and nested: the first n samples of a seed are the
+same whatever the total drawn, so adding samples never removes one (the convergence
+study of Table 2 relies on this).
+"""
+
+from __future__ import annotations
+
+from typing import Iterable
+
+import numpy as np
+
+from .errors import InputError
+from .readings import DEFAULT, Reading
+from .task import Task
+
+
+def sampling_boundary(task: Task) -> tuple[float, float]:
+    """Definition 1: the boundary {0, h_min}, h_min = min over horizons of (s_max - s_min).
+
+    For ranges that all start at 0 (Table 1) this is [0, h_min]. For ranges that start
+    elsewhere the paper's {0, h_min} may leave some range, so we take the range that
+    all horizons share, [max s_min, min s_max], which is [0, h_min] when all start at 0.
+    """
+    ranges = task.range_array()
+    lo, hi = float(ranges[:, 0].max()), float(ranges[:, 1].min())
+    if lo >= hi:
+        raise InputError("range", "the axes' ranges share no interval, so one sample set cannot serve every "
+                         "horizon (Definition 1); use the per-axis sample sets reading")
+    return lo, hi
+
+
+def sample_bounds(task: Task, reading: Reading = DEFAULT) -> np.ndarray:
+    """The (axes, 2) interval each axis's samples are drawn from under ``reading``."""
+    if reading.sample_sets == "shared":
+        return np.tile(sampling_boundary(task), (len(task.axes), 1))
+    return task.range_array()
+
+
+def uniform_samples(task: Task, n: int, seeds: Iterable[int] | int, reading: Reading = DEFAULT) -> list[np.ndarray]:
+    """Definition 2 for every axis: a list with one (seeds, n) array per axis.
+
+    ``seeds`` is one seed (the arrays are then (n,)) or several. Under the shared
+    reading every axis gets the same array; under ``rounding="1mm"`` samples are
+    rounded half up to whole millimetres inside the boundary.
+    """
+    n = check_sample_count(n)
+    single = np.isscalar(seeds)
+    seed_list = [seeds] if single else list(seeds)
+    bounds = sample_bounds(task, reading)
+    sets = 1 if reading.sample_sets == "shared" else len(task.axes)
+    lo, hi = bounds[:sets, 0], bounds[:sets, 1]
+    draws = np.stack([np.random.default_rng(s).uniform(lo, hi, size=(n, sets)) for s in seed_list])
+    draws = np.moveaxis(draws, -1, 0)  # (sets, seeds, n): sample k of a seed is the same for any n > k
+    if reading.rounding == "1mm":
+        draws = round_to_mm(draws, bounds[:sets])
+    per_axis = [draws[0 if sets == 1 else a] for a in range(len(task.axes))]
+    return [d[0] for d in per_axis] if single else per_axis
+
+
+def round_to_mm(u: np.ndarray, bounds: np.ndarray) -> np.ndarray:
+    """Round half up to whole millimetres, kept inside each row's [lo, hi] of ``bounds``."""
+    lo, hi = np.ceil(bounds[:, 0]), np.floor(bounds[:, 1])
+    if np.any(lo > hi):
+        raise InputError("reading.rounding", "a sampling interval holds no whole millimetre; use rounding='none'")
+    shape = (-1,) + (1,) * (u.ndim - 1)
+    return np.clip(np.floor(u + 0.5), lo.reshape(shape), hi.reshape(shape))
+
+
+def check_sample_count(n) -> int:
+    """A sample count must be a whole number of at least 1."""
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
+        raise InputError("samples", f"must be a whole number, got {n!r}")
+    if n < 1:
+        raise InputError("samples", f"must be at least 1, got {n}")
+    return int(n)

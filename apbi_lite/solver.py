@@ -1,0 +1,93 @@
+"""One entry point for a policy: ``solve(task, method=...)``.
+
+Methods: ``"uniform"``, APBI on uniformly drawn samples as the paper runs it (section
+4.3); ``"dense"``, APBI on a grid (the paper's "fine discretization"); ``"closed-form"``,
+the continuous optimum the sampled algorithm converges to. All return a
+:class:`Solution` whose ``policy`` maps each axis to millimetres.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .algorithm import apbi
+from .errors import InputError
+from .readings import DEFAULT, Reading
+from .references import closed_form, dense_grid
+from .sampling import check_sample_count, uniform_samples
+from .task import Task, paper_task
+
+METHODS = ("uniform", "dense", "closed-form")
+
+
+@dataclass(frozen=True)
+class Solution:
+    """A policy and how it was found; ``samples`` and ``values`` (per axis, the samples
+    APBI saw and V at each) are empty for the closed form."""
+
+    task: Task
+    policy: dict[str, float]
+    method: str
+    reading: Reading
+    n_samples: int | None = None
+    seed: int | None = None
+    step: float | None = None
+    samples: dict[str, np.ndarray] = field(default_factory=dict)
+    values: dict[str, np.ndarray] = field(default_factory=dict)
+
+    def as_array(self) -> np.ndarray:
+        """The policy as an (axes,) array in the task's axis order."""
+        return np.array([self.policy[a] for a in self.task.axes])
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready summary (what ``apbi-lite solve --json`` prints)."""
+        return {
+            "policy": dict(self.policy),
+            "method": self.method,
+            "samples": self.n_samples,
+            "seed": self.seed,
+            "step_mm": self.step,
+            "reading": self.reading.to_dict(),
+        }
+
+
+def solve(task: Task | None = None, n_samples: int = 300, seed: int = 0, method: str = "uniform",
+          reading: Reading = DEFAULT, step: float = 1.0) -> Solution:
+    """Find the policy for ``task`` (default: the paper's Table 1) with ``method``.
+
+    ``n_samples`` and ``seed`` apply to uniform sampling, ``step`` (mm) to the grid.
+    """
+    task = task or paper_task()
+    if method == "uniform":
+        n_samples, seed = check_sample_count(n_samples), check_seed(seed)
+        samples = uniform_samples(task, n_samples, seed, reading)
+        return _from_picks(task, method, reading, samples, apbi(task, samples, reading), n_samples=n_samples, seed=seed)
+    if method == "dense":
+        grids, picks = dense_grid(task, step, reading)
+        return _from_picks(task, method, reading, grids, picks, step=step)
+    if method == "closed-form":
+        optimum = closed_form(task, reading)
+        return Solution(task, dict(zip(task.axes, map(float, optimum))), method, reading)
+    raise InputError("method", f"unknown method {method!r}; choose from {', '.join(METHODS)}")
+
+
+def _from_picks(task: Task, method: str, reading: Reading, samples, picks, **how) -> Solution:
+    return Solution(
+        task,
+        dict(zip(task.axes, map(float, picks.policy))),
+        method,
+        reading,
+        samples=dict(zip(task.axes, samples)),
+        values=dict(zip(task.axes, picks.values)),
+        **how,
+    )
+
+
+def check_seed(seed) -> int:
+    """A seed is a whole number >= 0 (what ``numpy.random.default_rng`` takes)."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InputError("seed", f"must be a whole number >= 0, got {seed!r}")
+    return int(seed)
