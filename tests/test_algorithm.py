@@ -1,0 +1,101 @@
+"""APBI itself: the vectorised code against the literal transcription of Algorithms 1-4,
+a hand-computed value, and properties any reading must keep."""
+
+import itertools
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from apbi_lite import gaussian
+from apbi_lite.algorithm import apbi, observer_values
+from apbi_lite.literal import Trace, apbi_literal
+from apbi_lite.readings import DEFAULT, OPTIONS, Reading
+from apbi_lite.sampling import uniform_samples
+from apbi_lite.solver import solve
+from apbi_lite.task import paper_task, task_from_dict
+
+ALL_READINGS = [Reading(*combo) for combo in itertools.product(*OPTIONS.values())]
+
+
+@pytest.mark.parametrize("reading", ALL_READINGS, ids=lambda r: r.label())
+def test_vectorised_picks_the_same_samples_as_the_literal_transcription(reading):
+    task = paper_task()
+    for seed in (0, 1):
+        samples = uniform_samples(task, 25, seed, reading)
+        fast = apbi(task, samples, reading)
+        policy, values = apbi_literal(task, samples, reading)
+        assert list(fast.policy) == policy
+        for v_fast, v_literal in zip(fast.values, values):
+            np.testing.assert_allclose(v_fast, v_literal, rtol=1e-12, atol=0)
+
+
+def test_the_value_of_one_sample_by_hand():
+    """Two samples, default reading: V_x(u) = sum_o b_o(u) (R(u) + gamma sum_u' R_y(u') Z_y,o(u'))."""
+    task = paper_task()
+    u = np.array([37.0, 60.0])
+    sd = lambda lo, hi: (hi - lo) / 4  # noqa: E731 - the 2-sigma rule, written out
+    n = lambda v, lo, hi: gaussian.pdf(v, (lo + hi) / 2, sd(lo, hi))  # noqa: E731
+    obs_x, obs_y = [o["x"] for o in task.observers], [o["y"] for o in task.observers]
+    alpha_y = [sum(n(v, 40, 44) * n(v, *oy) for v in u) for oy in obs_y]
+    expected = sum(n(37.0, *ox) * (n(37.0, 35, 44) + 0.95 * a) for ox, a in zip(obs_x, alpha_y))
+    v_x = observer_values(task, [u, u, u])[0].sum(axis=0)
+    assert v_x[0] == pytest.approx(expected, rel=1e-13)
+
+
+def test_the_last_axis_has_no_backup():
+    task = paper_task()
+    u = np.array([38.0, 39.0, 41.0])
+    v_z = observer_values(task, [u, u, u])[2]
+    b = np.array([gaussian.pdf(u, sum(o["z"]) / 2, (o["z"][1] - o["z"][0]) / 4) for o in task.observers])
+    np.testing.assert_allclose(v_z, b * gaussian.pdf(u, 39, 1.5), rtol=1e-13)
+
+
+def test_trace_records_every_horizon_and_observation():
+    trace = Trace()
+    apbi_literal(paper_task(), [[30.0, 40.0]] * 3, DEFAULT, trace)
+    assert [(r["h"], r["axis"], r["o"]) for r in trace.rows] == [
+        (h, "xyz"[3 - h], o) for o in range(3) for h in (3, 2, 1)]
+    assert trace.rows[2]["alpha_next"] == 0.0  # h = 1 (z) backs up nothing
+
+
+# Random tasks for the properties: intervals inside a 0..150 range on each axis.
+interval = st.tuples(st.floats(10, 120), st.floats(2, 25)).map(lambda t: [t[0], t[0] + t[1]])
+sensor = st.fixed_dictionaries({a: interval for a in "xyz"})
+tasks = st.builds(
+    lambda main, obs, gamma: task_from_dict({"range": {a: [0, 150] for a in "xyz"}, "main": main,
+                                             "observers": obs, "gamma": gamma}),
+    sensor, st.lists(sensor, min_size=1, max_size=4), st.floats(0, 0.99))
+readings = st.sampled_from(ALL_READINGS)
+
+
+@settings(max_examples=60, deadline=None)
+@given(tasks, readings, st.integers(0, 2**32 - 1), st.integers(1, 120))
+def test_the_policy_is_always_one_of_the_samples(task, reading, seed, n):
+    result = solve(task, n_samples=n, seed=seed, reading=reading)
+    for axis in task.axes:
+        assert result.policy[axis] in result.samples[axis]
+
+
+@settings(max_examples=40, deadline=None)
+@given(tasks, st.floats(-8, 8), st.sampled_from([r for r in ALL_READINGS if r.rounding == "none"]))
+def test_moving_every_interval_moves_the_optimum_by_the_same_amount(task, shift, reading):
+    moved = task.to_dict()
+    for key in ("main", "observers"):
+        for sensor_ in ([moved[key]] if key == "main" else moved[key]):
+            for a in sensor_:
+                sensor_[a] = [v + shift for v in sensor_[a]]
+    for a in moved["range"]:
+        moved["range"][a] = [v + shift for v in moved["range"][a]]
+    before = solve(task, method="closed-form", reading=reading).as_array()
+    after = solve(task_from_dict(moved), method="closed-form", reading=reading).as_array()
+    np.testing.assert_allclose(after, before + shift, atol=1e-6)
+
+
+@settings(max_examples=40, deadline=None)
+@given(interval, st.integers(1, 4), readings)
+def test_sensors_that_all_agree_give_their_midpoint(iv, observers, reading):
+    same = {a: iv for a in "xyz"}
+    task = task_from_dict({"range": {a: [0, 150] for a in "xyz"}, "main": same, "observers": [same] * observers})
+    np.testing.assert_allclose(solve(task, method="closed-form", reading=reading).as_array(), sum(iv) / 2, atol=1e-7)
