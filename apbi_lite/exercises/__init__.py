@@ -2,5 +2,6 @@
 returns a :class:`Feedback` that says what is right or specifically what is wrong."""
 
 from .checking import Feedback, run_check
+from .primer import check_belief_update
 
-__all__ = ["Feedback", "run_check"]
+__all__ = ["Feedback", "run_check", "check_belief_update"]

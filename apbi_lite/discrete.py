@@ -1,0 +1,322 @@
+"""A small discrete POMDP, the Tiger problem, and the two classic ways of solving it.
+
+This is the ground the paper stands on (section 2.1): a tuple <S, A, T, R, Z, O>, a
+belief b over S updated by Bayes' rule, and the t-step value
+
+    V(b, a) = sum_s b(s) R(s, a) + gamma * sum_o Pr(o | a, b) V*_{t-1}(b_o^a),
+
+which is piecewise linear and convex in b: the maximum of alpha-vectors, one per t-step
+policy tree. Exact value iteration builds every useful alpha-vector; point-based value
+iteration (PBVI, Pineau et al. 2003) backs up only at a finite set of beliefs, which is
+the idea APBI carries over to continuous states (section 4.3).
+
+Array conventions (indices a: action, s: state, s2: next state, o: observation):
+``T[a, s, s2] = Pr(s2 | s, a)``, ``Z[a, s2, o] = Pr(o | s2, a)``, ``R[s, a]``.
+Alpha-vectors are the rows of a (k, |S|) array; the value at b is ``max_i alphas[i] @ b``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InputError
+
+#: How far a probability row may be from summing to 1 and still count as a distribution.
+SUM_TOLERANCE = 1e-9
+#: An alpha-vector is kept only if it beats all others by more than this somewhere.
+PRUNE_TOLERANCE = 1e-9
+
+
+def _field(name: str, index: tuple[int, ...]) -> str:
+    return f"{name}[{', '.join(str(int(i)) for i in index)}]" if index else name
+
+
+def _check_finite(name: str, array: np.ndarray) -> None:
+    bad = np.argwhere(~np.isfinite(array))
+    if bad.size:
+        index = tuple(bad[0])
+        raise InputError(_field(name, index), f"{array[index]} is not a finite number")
+
+
+def _check_distributions(name: str, array: np.ndarray) -> None:
+    """Raise InputError unless every row along the last axis of ``array`` is a
+    probability distribution: the message names the array and the offending index."""
+    _check_finite(name, array)
+    bad = np.argwhere(array < 0)
+    if bad.size:
+        index = tuple(bad[0])
+        raise InputError(_field(name, index), f"probability {array[index]:.12g} is negative")
+    sums = array.sum(axis=-1)
+    off = np.abs(sums - 1) > SUM_TOLERANCE
+    if np.any(off):
+        index = tuple(np.argwhere(off)[0]) if off.ndim else ()
+        what = "row sums" if index else "sums"
+        raise InputError(_field(name, index), f"{what} to {sums[index]:.12g}, not 1")
+
+
+def _check_shape(name: str, array: np.ndarray, expected: tuple[int, ...], meaning: str) -> None:
+    if array.shape != expected:
+        raise InputError(name, f"shape {array.shape}, expected {expected} = ({meaning})")
+
+
+@dataclass(frozen=True)
+class DiscretePOMDP:
+    """The tuple <S, A, T, R, Z, O> of section 2.1 with a discount ``gamma``, as arrays.
+
+    Checked on construction (shapes, probability rows, 0 < gamma <= 1; gamma = 1 is fine
+    for the finite horizons solved here) and read-only afterwards, so a model that exists
+    is a valid one.
+    """
+
+    states: tuple[str, ...]
+    actions: tuple[str, ...]
+    observations: tuple[str, ...]
+    T: np.ndarray
+    Z: np.ndarray
+    R: np.ndarray
+    gamma: float
+
+    def __post_init__(self) -> None:
+        for name in ("states", "actions", "observations"):
+            names = tuple(getattr(self, name))
+            if not names or len(set(names)) != len(names):
+                raise InputError(name, f"need distinct names, got {names}")
+            object.__setattr__(self, name, names)
+        nS, nA, nO = len(self.states), len(self.actions), len(self.observations)
+        arrays = {"T": ((nA, nS, nS), "actions, states, states"),
+                  "Z": ((nA, nS, nO), "actions, states, observations"),
+                  "R": ((nS, nA), "states, actions")}
+        for name, (shape, meaning) in arrays.items():
+            array = np.array(getattr(self, name), dtype=float)
+            _check_shape(name, array, shape, meaning)
+            array.setflags(write=False)
+            object.__setattr__(self, name, array)
+        _check_distributions("T", self.T)
+        _check_distributions("Z", self.Z)
+        _check_finite("R", self.R)
+        if not 0 < self.gamma <= 1:
+            raise InputError("gamma", f"{self.gamma} is not in (0, 1]")
+        object.__setattr__(self, "gamma", float(self.gamma))
+
+    def action_index(self, action: int | str) -> int:
+        """The index of ``action``, given by index or by name."""
+        return _index(self.actions, action, "action")
+
+    def observation_index(self, observation: int | str) -> int:
+        """The index of ``observation``, given by index or by name."""
+        return _index(self.observations, observation, "observation")
+
+    def check_beliefs(self, beliefs: np.ndarray, name: str = "b") -> np.ndarray:
+        """``beliefs`` as a float array, one belief (|S|,) or a stack of them (n, |S|),
+        after checking that each lies on the probability simplex over the states."""
+        array = np.array(beliefs, dtype=float)
+        if array.ndim not in (1, 2) or array.shape[-1] != len(self.states):
+            raise InputError(name, f"shape {array.shape}, expected (n, {len(self.states)}) or "
+                                   f"({len(self.states)},) = ([beliefs,] states)")
+        _check_distributions(name, array)
+        return array
+
+
+def _index(names: tuple[str, ...], key: int | str, field: str) -> int:
+    if isinstance(key, str):
+        if key not in names:
+            raise InputError(field, f"{key!r} is not one of {', '.join(names)}")
+        return names.index(key)
+    if not 0 <= key < len(names):
+        raise InputError(field, f"index {key} is outside 0..{len(names) - 1}")
+    return int(key)
+
+
+def tiger(gamma: float = 0.95) -> DiscretePOMDP:
+    """The Tiger problem (Kaelbling, Littman & Cassandra 1998).
+
+    A tiger is behind the left or the right door. Listening costs 1 and reports the
+    tiger's side correctly with probability 0.85; opening the tiger's door costs 100,
+    the other door pays 10, and either opening resets the tiger to a random side (the
+    observation after opening carries no information).
+    """
+    noise = 0.15  # hearing the tiger on the wrong side
+    keep, reset = np.eye(2), np.full((2, 2), 0.5)
+    hear = np.array([[1 - noise, noise],
+                     [noise, 1 - noise]])
+    return DiscretePOMDP(
+        states=("tiger-left", "tiger-right"),
+        actions=("open-left", "open-right", "listen"),
+        observations=("hear-left", "hear-right"),
+        T=np.stack([reset, reset, keep]),
+        Z=np.stack([reset, reset, hear]),
+        R=np.array([[-100.0, 10.0, -1.0],    # tiger-left:  open-left, open-right, listen
+                    [10.0, -100.0, -1.0]]),  # tiger-right
+        gamma=gamma,
+    )
+
+
+def observation_probabilities(model: DiscretePOMDP, b: np.ndarray, action: int | str) -> np.ndarray:
+    """Pr(o | b, a) for every observation o: predict the next state, then observe it."""
+    a = model.action_index(action)
+    return model.check_beliefs(b) @ model.T[a] @ model.Z[a]
+
+
+def belief_update(model: DiscretePOMDP, b: np.ndarray, action: int | str,
+                  observation: int | str) -> np.ndarray:
+    """Bayes' rule: b_o^a(s2) is proportional to Z[a, s2, o] * sum_s T[a, s, s2] b(s).
+
+    Raises InputError if ``observation`` cannot follow ``action`` from ``b``.
+    """
+    a, o = model.action_index(action), model.observation_index(observation)
+    unnormalised = (model.check_beliefs(b) @ model.T[a]) * model.Z[a, :, o]
+    total = unnormalised.sum()
+    if total <= 0:
+        raise InputError("observation", f"{model.observations[o]!r} has probability 0 after "
+                                        f"{model.actions[a]!r} from this belief")
+    return unnormalised / total
+
+
+def value(alphas: np.ndarray, beliefs: np.ndarray) -> np.ndarray | float:
+    """The value max_i alphas[i] . b at one belief (a float) or at each row of a stack."""
+    values = np.max(np.asarray(beliefs, dtype=float) @ np.asarray(alphas).T, axis=-1)
+    return float(values) if values.ndim == 0 else values
+
+
+def _projections(model: DiscretePOMDP, alphas: np.ndarray) -> np.ndarray:
+    """g[a, o, i, s] = gamma * sum_s2 T[a, s, s2] Z[a, s2, o] alphas[i, s2]: what following
+    vector i after action a and observation o is worth from state s, discounted."""
+    return model.gamma * np.einsum("ast,ato,it->aois", model.T, model.Z, alphas)
+
+
+def _pointwise_undominated(alphas: np.ndarray) -> np.ndarray:
+    """Indices of the vectors that no other vector beats (or equals) in every state."""
+    kept: list[int] = []
+    for i, alpha in enumerate(alphas):
+        if kept and np.any(np.all(alphas[kept] >= alpha - PRUNE_TOLERANCE, axis=1)):
+            continue
+        kept = [k for k in kept if not np.all(alpha >= alphas[k] - PRUNE_TOLERANCE)] + [i]
+    return np.array(kept, dtype=int)
+
+
+def _witness(alpha: np.ndarray, others: np.ndarray) -> np.ndarray | None:
+    """A belief where ``alpha`` beats every row of ``others`` by more than the tolerance,
+    or None: the linear programme max delta s.t. b . (alpha - other) >= delta, b in the
+    simplex. (scipy is imported here so that importing this module needs numpy only.)"""
+    from scipy.optimize import linprog
+
+    n = alpha.size
+    cost = np.zeros(n + 1)
+    cost[-1] = -1.0  # maximise delta
+    upper = np.hstack([others - alpha, np.ones((len(others), 1))])
+    simplex = np.hstack([np.ones(n), 0.0])[None]
+    result = linprog(cost, A_ub=upper, b_ub=np.zeros(len(others)), A_eq=simplex, b_eq=[1.0],
+                     bounds=[(0, 1)] * n + [(None, None)], method="highs")
+    return result.x[:n] if result.status == 0 and -result.fun > PRUNE_TOLERANCE else None
+
+
+def prune(alphas: np.ndarray) -> np.ndarray:
+    """Indices of a parsimonious subset of ``alphas``: the same upper surface
+    max_i alphas[i] . b, without the vectors that are best nowhere.
+
+    Lark's filter: a vector with a witness belief (where it beats all kept vectors)
+    shows that some vector is still missing, and the best one at that witness is kept.
+    """
+    candidates = list(_pointwise_undominated(alphas))
+    kept: list[int] = []
+    while candidates:
+        if kept:
+            witness = _witness(alphas[candidates[-1]], alphas[kept])
+            if witness is None:
+                candidates.pop()
+                continue
+        else:
+            witness = np.full(alphas.shape[1], 1 / alphas.shape[1])
+        best = max(candidates, key=lambda i: (alphas[i] @ witness, tuple(alphas[i])))
+        kept.append(best)
+        candidates.remove(best)
+    return np.array(sorted(kept), dtype=int)
+
+
+def exact_backup(model: DiscretePOMDP, alphas: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """One step of exact value iteration: from the alpha-vectors of V_{t-1} to those of
+    V_t, with the root action of each (the policy tree's first action).
+
+    For each action a, every choice of a next vector per observation gives a vector
+    R[:, a] + sum_o g[a, o, choice(o)]; the cross-sum over observations is pruned after
+    each observation is added (incremental pruning), then once more over all actions.
+    """
+    g = _projections(model, np.asarray(alphas, dtype=float))
+    vectors, actions = [], []
+    for a in range(len(model.actions)):
+        cross = model.R[:, a][None]
+        for o in range(len(model.observations)):
+            cross = (cross[:, None, :] + g[a, o][None, :, :]).reshape(-1, len(model.states))
+            cross = cross[prune(cross)]
+        vectors.append(cross)
+        actions.append(np.full(len(cross), a))
+    vectors, actions = np.vstack(vectors), np.concatenate(actions)
+    kept = prune(vectors)
+    return vectors[kept], actions[kept]
+
+
+def exact_value_iteration(model: DiscretePOMDP, horizon: int) -> np.ndarray:
+    """The alpha-vectors of the optimal ``horizon``-step value function V_horizon
+    (``horizon`` rewards, the last discounted by gamma**(horizon - 1)), pruned.
+    Horizon 0 is the zero function."""
+    alphas = np.zeros((1, len(model.states)))
+    for _ in range(_check_horizon(horizon)):
+        alphas, _ = exact_backup(model, alphas)
+    return alphas
+
+
+def point_backup(model: DiscretePOMDP, alphas: np.ndarray,
+                 beliefs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """One PBVI backup: for each belief b only the best backed-up vector at b, built by
+    choosing, per action and observation, the next vector best at b. At most one vector
+    per belief (duplicates removed), with its root action."""
+    beliefs = model.check_beliefs(beliefs, "beliefs").reshape(-1, len(model.states))
+    g = _projections(model, np.asarray(alphas, dtype=float))
+    choice = np.einsum("aois,ns->naoi", g, beliefs).argmax(axis=-1)  # (n, a, o)
+    best_next = np.take_along_axis(g[None], choice[..., None, None], axis=3)[..., 0, :]
+    per_action = model.R.T[None] + best_next.sum(axis=2)  # (n, a, s)
+    root = np.einsum("nas,ns->na", per_action, beliefs).argmax(axis=1)
+    vectors = per_action[np.arange(len(beliefs)), root]
+    _, first = np.unique(vectors, axis=0, return_index=True)
+    first = np.sort(first)
+    return vectors[first], root[first]
+
+
+def expand_beliefs(model: DiscretePOMDP, beliefs: np.ndarray, rounds: int = 1) -> np.ndarray:
+    """PBVI's belief-set expansion, made deterministic: each round, every belief adds the
+    one successor b_o^a (over all actions and possible observations) that lies farthest,
+    in L1 distance, from the set so far, if it is not already in it. So the set grows
+    into the beliefs reachable from where it started, at most doubling per round."""
+    points = list(model.check_beliefs(beliefs, "beliefs").reshape(-1, len(model.states)))
+    for _ in range(rounds):
+        for b in list(points):
+            successors = [belief_update(model, b, a, o)
+                          for a in range(len(model.actions))
+                          for o, p in enumerate(observation_probabilities(model, b, a)) if p > 0]
+            distance = [np.abs(np.array(points) - s).sum(axis=1).min() for s in successors]
+            if max(distance) > SUM_TOLERANCE:
+                points.append(successors[int(np.argmax(distance))])
+    return np.array(points)
+
+
+def pbvi(model: DiscretePOMDP, beliefs: np.ndarray, horizon: int, expansions: int = 0) -> np.ndarray:
+    """Point-based value iteration: ``horizon`` point backups at the belief set, starting
+    from the zero function, after ``expansions`` rounds of :func:`expand_beliefs`.
+
+    Every vector returned is the value of a real ``horizon``-step policy, so the value
+    is a lower bound on the exact one everywhere, and equals it at a belief whose
+    reachable successors the set covers.
+    """
+    points = expand_beliefs(model, beliefs, expansions)
+    alphas = np.zeros((1, len(model.states)))
+    for _ in range(_check_horizon(horizon)):
+        alphas, _ = point_backup(model, alphas, points)
+    return alphas
+
+
+def _check_horizon(horizon: int) -> int:
+    if isinstance(horizon, bool) or not isinstance(horizon, (int, np.integer)) or horizon < 0:
+        raise InputError("horizon", f"must be a non-negative integer, got {horizon!r}")
+    return int(horizon)

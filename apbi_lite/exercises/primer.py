@@ -1,0 +1,70 @@
+"""The check for notebook 01's exercise: the Bayes belief update (section 2.1)."""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from ..discrete import DiscretePOMDP, belief_update, tiger
+from .checking import Feedback, run_check
+
+BeliefUpdate = Callable[[DiscretePOMDP, np.ndarray, int, int], np.ndarray]
+
+
+def _drifting_model() -> DiscretePOMDP:
+    """Three states on a line, a noisy drift right and a noisy sensor: unlike Tiger, its
+    T is neither the identity nor symmetric, so skipping or transposing it shows."""
+    drift = np.array([[0.6, 0.4, 0.0],
+                      [0.0, 0.7, 0.3],
+                      [0.1, 0.0, 0.9]])
+    sensor = np.array([[0.8, 0.2],
+                       [0.5, 0.5],
+                       [0.1, 0.9]])
+    return DiscretePOMDP(states=("left", "middle", "right"), actions=("drift",),
+                         observations=("low", "high"), T=drift[None], Z=sensor[None],
+                         R=np.zeros((3, 1)), gamma=0.95)
+
+
+#: Mistakes worth naming: what the answer would be, and what to say.
+_MISTAKES: list[tuple[Callable[[DiscretePOMDP, np.ndarray, int, int], np.ndarray], str]] = [
+    (lambda m, b, a, o: b @ m.T[a].T * m.Z[a, :, o],
+     "it matches using T[a, s2, s] (the transpose): predict with sum_s T[a, s, s2] b(s), i.e. b @ T[a]"),
+    (lambda m, b, a, o: b * m.Z[a, :, o],
+     "it matches skipping the prediction through T: the state moves before it is observed"),
+    (lambda m, b, a, o: b @ m.T[a],
+     "it matches the prediction alone: weight it by the observation likelihood Z[a, :, o]"),
+]
+
+
+def check_belief_update(answer: BeliefUpdate) -> Feedback:
+    """Check ``answer(model, b, a, o)``, which should return b_o^a as an array, against
+    :func:`apbi_lite.discrete.belief_update` on Tiger and on a three-state model."""
+    tiger_model, drifting = tiger(), _drifting_model()
+    cases = [
+        ("Tiger, b = (0.5, 0.5), listen, hear-left", tiger_model, np.array([0.5, 0.5]), 2, 0),
+        ("Tiger, b = (0.85, 0.15), listen, hear-right", tiger_model, np.array([0.85, 0.15]), 2, 1),
+        ("Tiger, b = (0.9, 0.1), open-left, hear-left", tiger_model, np.array([0.9, 0.1]), 0, 0),
+        ("three states, b = (0.2, 0.5, 0.3), drift, high", drifting, np.array([0.2, 0.5, 0.3]), 0, 1),
+    ]
+
+    def compare() -> list[str]:
+        for name, model, b, a, o in cases:
+            expected = belief_update(model, b, a, o)
+            got = np.asarray(answer(model, b.copy(), a, o), dtype=float)
+            if got.shape != expected.shape:
+                return [f"{name}: your belief has shape {got.shape}, expected {expected.shape}"]
+            if np.allclose(got, expected, atol=1e-9):
+                continue
+            if abs(got.sum() - 1) > 1e-9 and np.allclose(got / got.sum(), expected, atol=1e-9):
+                return [f"{name}: right direction, but it sums to {got.sum():.4g}: "
+                        "divide by Pr(o | b, a) so that it sums to 1"]
+            for mistake, message in _MISTAKES:
+                wrong = mistake(model, b, a, o)
+                if np.allclose(got, wrong / wrong.sum(), atol=1e-9):
+                    return [f"{name}: {message}"]
+            return [f"{name}: expected {np.round(expected, 4)}, got {np.round(got, 4)}"]
+        return []
+
+    return run_check("belief update", compare,
+                     "matches on Tiger (listening and the reset after opening) and on a drifting three-state model")

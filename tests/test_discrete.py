@@ -1,0 +1,341 @@
+"""apbi_lite.discrete: the Tiger model, the belief update, exact value iteration and PBVI,
+checked by hand, against pomdp-py, and against each other (issue 6).
+
+How the comparison with pomdp-py is aligned (see benchmarks/bench_discrete.py):
+
+* Model: pomdp-py's own Tiger example, whose listening transition leaks 1e-9 to the
+  other side; the peer removes that leak (it alone moves values by ~1e-8), and
+  ``test_tiger_matches_pomdp_py_example`` checks every other entry is the same.
+* Horizon: the package's horizon h is h rewards, the last discounted by gamma**(h-1);
+  pomdp-py's ``value_function.value(..., horizon=h)`` is the same (its horizon 1 is the
+  immediate reward alone), in float64, so the two agree to 1e-9 at gamma = 0.95.
+* ``pomdp_py.ValueIteration`` (all policy trees) stores gamma as float32 and discounts
+  reward t by gamma**(1+2+...+t), so it is compared at gamma = 1, where both quirks
+  vanish, and only for h <= 3 (h = 4 would be 14 348 907 trees).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from apbi_lite.discrete import (DiscretePOMDP, belief_update, exact_backup, exact_value_iteration,
+                                expand_beliefs, observation_probabilities, pbvi, prune, tiger, value)
+from apbi_lite.errors import InputError
+from apbi_lite.exercises import check_belief_update
+from benchmarks.bench_discrete import pomdp_py_tabular, pomdp_py_tiger
+
+HORIZONS = (1, 2, 3, 4)
+SEVERAL = [0.0, 0.1, 0.3, 0.5, 0.62, 0.85, 0.97, 1.0]  # b(tiger-left)
+
+
+def line(p: np.ndarray | list[float]) -> np.ndarray:
+    """Beliefs (p, 1 - p) over Tiger's two states."""
+    p = np.asarray(p, dtype=float)
+    return np.stack([p, 1 - p], axis=-1)
+
+
+GRID_101 = line(np.linspace(0, 1, 101))
+DENSE = line(np.linspace(0, 1, 4001))
+
+
+def random_model(seed: int, n_states: int = 3, n_actions: int = 2, n_observations: int = 2) -> DiscretePOMDP:
+    """A POMDP with no symmetry at all: catches index mix-ups that Tiger hides."""
+    rng = np.random.default_rng(seed)
+    return DiscretePOMDP(
+        states=tuple(f"s{i}" for i in range(n_states)),
+        actions=tuple(f"a{i}" for i in range(n_actions)),
+        observations=tuple(f"o{i}" for i in range(n_observations)),
+        T=rng.dirichlet(np.ones(n_states), size=(n_actions, n_states)),
+        Z=rng.dirichlet(np.ones(n_observations), size=(n_actions, n_states)),
+        R=rng.uniform(-10, 10, size=(n_states, n_actions)),
+        gamma=0.9,
+    )
+
+
+# --- by hand -------------------------------------------------------------------------
+
+def test_horizon_1_at_the_centre_is_listening():
+    """Opening either door at (0.5, 0.5) is worth 0.5*10 + 0.5*(-100) = -45; listening -1."""
+    model, b = tiger(), np.array([0.5, 0.5])
+    assert b @ model.R[:, 0] == b @ model.R[:, 1] == -45
+    assert value(exact_value_iteration(model, 1), b) == pytest.approx(-1, abs=1e-12)
+
+
+def test_horizon_2_at_the_centre_listens_twice():
+    """After one listen the belief is 0.85 or 0.15, where opening is worth
+    0.85*10 - 0.15*100 = -6.5 < -1, so the best is listen, listen: -1 - 0.95."""
+    assert value(exact_value_iteration(tiger(), 2), np.array([0.5, 0.5])) == pytest.approx(-1.95, abs=1e-12)
+
+
+def test_horizon_3_at_the_centre_listens_twice_then_opens_if_they_agree():
+    """Two agreeing growls (probability 0.85**2 + 0.15**2) give b = 0.85**2 / that, where
+    opening the other door pays 10 b - 100 (1 - b); two disagreeing ones leave 0.5: listen."""
+    agree = 0.85**2 + 0.15**2
+    b = 0.85**2 / agree
+    expected = -1 - 0.95 + 0.95**2 * (agree * (10 * b - 100 * (1 - b)) + (1 - agree) * -1)
+    assert value(exact_value_iteration(tiger(), 3), np.array([0.5, 0.5])) == pytest.approx(expected, abs=1e-12)
+
+
+def test_belief_update_by_hand():
+    model = tiger()
+    b = belief_update(model, np.array([0.5, 0.5]), "listen", "hear-left")
+    np.testing.assert_allclose(b, [0.85, 0.15], atol=1e-15)
+    b = belief_update(model, b, "listen", "hear-left")
+    np.testing.assert_allclose(b, [0.85**2 / (0.85**2 + 0.15**2), 0.15**2 / (0.85**2 + 0.15**2)], atol=1e-15)
+    np.testing.assert_allclose(belief_update(model, b, "open-left", "hear-right"), [0.5, 0.5], atol=1e-15)
+    np.testing.assert_allclose(observation_probabilities(model, np.array([0.5, 0.5]), "listen"), [0.5, 0.5])
+
+
+def test_tiger_arrays_follow_the_documented_order():
+    model = tiger(gamma=0.9)
+    assert model.states == ("tiger-left", "tiger-right")
+    assert model.actions == ("open-left", "open-right", "listen")
+    assert model.gamma == 0.9
+    np.testing.assert_array_equal(model.R, [[-100, 10, -1], [10, -100, -1]])
+    np.testing.assert_array_equal(model.T[2], np.eye(2))
+    np.testing.assert_array_equal(model.Z[2], [[0.85, 0.15], [0.15, 0.85]])
+
+
+# --- against pomdp-py ------------------------------------------------------------------
+
+def test_tiger_matches_pomdp_py_example():
+    """Every T, Z, R entry equals pomdp-py's Tiger example, T to within its 1e-9 leak."""
+    from pomdp_py.problems.tiger import tiger_problem as example
+
+    model, peer = tiger(), pomdp_py_tiger()
+    transition = example.TransitionModel()
+    for a, action in enumerate(peer.actions):
+        for s, state in enumerate(peer.states):
+            assert model.R[s, a] == example.RewardModel().sample(state, action, None)
+            for t, next_state in enumerate(peer.states):
+                assert model.T[a, s, t] == pytest.approx(transition.probability(next_state, state, action), abs=1e-9)
+                assert model.T[a, s, t] == peer.transition_model.probability(next_state, state, action)
+            for o, observation in enumerate(peer.observations):
+                assert model.Z[a, s, o] == peer.observation_model.probability(observation, state, action)
+
+
+@pytest.mark.parametrize("horizon", HORIZONS)
+def test_exact_value_iteration_matches_pomdp_py(horizon):
+    model, peer = tiger(), pomdp_py_tiger()
+    alphas = exact_value_iteration(model, horizon)
+    for b in line(SEVERAL):
+        assert value(alphas, b) == pytest.approx(peer.value(b, horizon), abs=1e-9), b
+
+
+@pytest.mark.parametrize("horizon", HORIZONS)
+def test_pbvi_on_101_beliefs_matches_pomdp_py_there(horizon):
+    """101 evenly spaced beliefs are dense enough for Tiger up to horizon 4: PBVI's value
+    at each of them is the optimal one."""
+    model, peer = tiger(), pomdp_py_tiger()
+    alphas = pbvi(model, GRID_101, horizon)
+    expected = [peer.value(b, horizon) for b in GRID_101]
+    np.testing.assert_allclose(value(alphas, GRID_101), expected, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("horizon", (1, 2, 3))
+def test_exact_value_iteration_matches_pomdp_py_policy_trees(horizon):
+    """pomdp_py.ValueIteration's unpruned policy trees, at gamma = 1 (module docstring):
+    the same upper surface, from far more vectors."""
+    model, peer = tiger(gamma=1.0), pomdp_py_tiger(gamma=1.0)
+    trees = peer.policy_tree_vectors(horizon)
+    alphas = exact_value_iteration(model, horizon)
+    assert len(alphas) <= len(trees)
+    np.testing.assert_allclose(value(alphas, DENSE), value(trees, DENSE), rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("seed", (0, 1))
+def test_exact_value_iteration_matches_pomdp_py_on_a_random_model(seed):
+    """No symmetry to hide a swapped index: T, Z and R rewritten as pomdp-py tables."""
+    model = random_model(seed)
+    peer = pomdp_py_tabular(model)
+    beliefs = np.random.default_rng(seed).dirichlet(np.ones(3), size=6)
+    for horizon in (1, 2, 3):
+        alphas = exact_value_iteration(model, horizon)
+        for b in beliefs:
+            assert value(alphas, b) == pytest.approx(peer.value(b, horizon), abs=1e-9)
+
+
+def test_belief_update_matches_pomdp_py_along_a_history():
+    model, peer = tiger(), pomdp_py_tiger()
+    history = [("listen", 0), ("listen", 0), ("listen", 1), ("listen", 0), ("open-right", 1), ("listen", 1)]
+    b = mine = np.array([0.5, 0.5])
+    for action, o in history:
+        a = model.action_index(action)
+        mine, b = belief_update(model, mine, a, o), peer.belief_update(b, a, o)
+        np.testing.assert_allclose(mine, b, rtol=0, atol=1e-12)
+
+
+def test_belief_update_matches_pomdp_py_on_a_random_model():
+    model = random_model(3)
+    peer = pomdp_py_tabular(model)
+    b = mine = np.array([0.2, 0.3, 0.5])
+    for a, o in [(0, 1), (1, 1), (1, 0), (0, 0), (1, 1)]:
+        mine, b = belief_update(model, mine, a, o), peer.belief_update(b, a, o)
+        np.testing.assert_allclose(mine, b, rtol=0, atol=1e-12)
+
+
+# --- PBVI against exact ----------------------------------------------------------------
+
+@pytest.mark.parametrize("horizon", HORIZONS)
+def test_pbvi_never_above_exact_on_a_dense_grid(horizon):
+    model = tiger()
+    exact = value(exact_value_iteration(model, horizon), DENSE)
+    for beliefs in (GRID_101, line([0.5]), line([0.1, 0.5, 0.93])):
+        assert np.all(value(pbvi(model, beliefs, horizon), DENSE) <= exact + 1e-9)
+
+
+@settings(max_examples=40, deadline=None)
+@given(points=st.lists(st.floats(0, 1), min_size=1, max_size=6), horizon=st.integers(1, 4),
+       at=st.floats(0, 1))
+def test_pbvi_is_a_lower_bound_for_any_belief_set(points, horizon, at):
+    model = tiger()
+    b = line(at)
+    assert value(pbvi(model, line(points), horizon), b) <= value(exact_value_iteration(model, horizon), b) + 1e-9
+
+
+def test_pbvi_is_a_lower_bound_on_a_random_model():
+    model = random_model(4)
+    rng = np.random.default_rng(4)
+    beliefs, anywhere = rng.dirichlet(np.ones(3), size=5), rng.dirichlet(np.ones(3), size=500)
+    exact = value(exact_value_iteration(model, 3), anywhere)
+    assert np.all(value(pbvi(model, beliefs, 3), anywhere) <= exact + 1e-9)
+
+
+def test_expansion_reaches_what_the_centre_needs():
+    """V_4 at (0.5, 0.5) depends only on beliefs reachable in 3 steps: three rounds of
+    expansion from the centre find them (6 points), and PBVI there is exact at the centre;
+    with fewer rounds it is not."""
+    model, b0 = tiger(), np.array([0.5, 0.5])
+    points = expand_beliefs(model, b0, rounds=3)
+    np.testing.assert_allclose(np.sort(points[:, 0]), np.sort([0.5, 0.85, 0.15, 0.85**2 / 0.745,
+                                                                0.15**2 / 0.745, 0.85**3 / (0.85**3 + 0.15**3)]))
+    exact = value(exact_value_iteration(model, 4), b0)
+    assert value(pbvi(model, b0, 4, expansions=3), b0) == pytest.approx(exact, abs=1e-9)
+    assert value(pbvi(model, b0, 4, expansions=2), b0) < exact - 1
+
+
+def test_prune_keeps_the_upper_surface_and_only_useful_vectors():
+    rng = np.random.default_rng(5)
+    alphas = rng.normal(size=(40, 3))
+    kept = prune(alphas)
+    anywhere = rng.dirichlet(np.ones(3), size=2000)
+    np.testing.assert_allclose(value(alphas[kept], anywhere), value(alphas, anywhere), atol=1e-9)
+    best_somewhere = np.unique((anywhere @ alphas.T).argmax(axis=1))
+    assert set(best_somewhere) <= set(kept) and len(kept) < len(alphas)
+
+
+def test_prune_keeps_a_vector_best_by_a_hair_and_drops_one_best_nowhere():
+    """The last vector touches the kink at b = (0.6, 0.4) from 1e-6 above (or below)."""
+    surface = np.array([[1.0, 0.0], [0.0, 1.0], [0.6, 0.6]])
+    assert list(prune(np.vstack([surface, [0.8 + 1e-6, 0.3 + 1e-6]]))) == [0, 1, 2, 3]
+    assert list(prune(np.vstack([surface, [0.8 - 1e-6, 0.3 - 1e-6]]))) == [0, 1, 2]
+
+
+def test_exact_backup_reports_the_root_action():
+    """At horizon 1 the vectors are the rows of R: one per action."""
+    model = tiger()
+    alphas, actions = exact_backup(model, np.zeros((1, 2)))
+    assert sorted(zip(actions, map(tuple, alphas))) == [(0, (-100, 10)), (1, (10, -100)), (2, (-1, -1))]
+
+
+# --- bad input -------------------------------------------------------------------------
+
+def tiger_arrays(**changes) -> dict:
+    model = tiger()
+    arrays = dict(states=model.states, actions=model.actions, observations=model.observations,
+                  T=model.T.copy(), Z=model.Z.copy(), R=model.R.copy(), gamma=model.gamma)
+    return arrays | changes
+
+
+def test_transition_row_not_summing_to_one_is_named():
+    T = tiger().T.copy()
+    T[2, 0] = [0.9, 0.0]
+    with pytest.raises(InputError, match=r"^T\[2, 0\]: row sums to 0.9, not 1$"):
+        DiscretePOMDP(**tiger_arrays(T=T))
+
+
+def test_observation_row_not_summing_to_one_is_named():
+    Z = tiger().Z.copy()
+    Z[2, 1] = [0.15, 0.8]
+    with pytest.raises(InputError, match=r"^Z\[2, 1\]: row sums to 0.95, not 1$"):
+        DiscretePOMDP(**tiger_arrays(Z=Z))
+
+
+def test_negative_probability_is_named():
+    T = tiger().T.copy()
+    T[2, 1] = [-0.1, 1.1]
+    with pytest.raises(InputError, match=r"^T\[2, 1, 0\]: probability -0.1 is negative$"):
+        DiscretePOMDP(**tiger_arrays(T=T))
+
+
+@pytest.mark.parametrize("name, array, message", [
+    ("T", np.ones((3, 2, 3)) / 3, r"^T: shape \(3, 2, 3\), expected \(3, 2, 2\) = \(actions, states, states\)$"),
+    ("Z", np.ones((2, 2, 2)) / 2, r"^Z: shape \(2, 2, 2\), expected \(3, 2, 2\)"),
+    ("R", np.zeros((3, 2)), r"^R: shape \(3, 2\), expected \(2, 3\) = \(states, actions\)$"),
+])
+def test_wrong_shapes_are_named(name, array, message):
+    with pytest.raises(InputError, match=message):
+        DiscretePOMDP(**tiger_arrays(**{name: array}))
+
+
+def test_bad_gamma_and_names():
+    with pytest.raises(InputError, match=r"^gamma: 1.5 is not in \(0, 1\]$"):
+        tiger(gamma=1.5)
+    with pytest.raises(InputError, match=r"^R\[1, 2\]: inf is not a finite number$"):
+        DiscretePOMDP(**tiger_arrays(R=np.array([[-100, 10, -1], [10, -100, np.inf]])))
+    with pytest.raises(InputError, match=r"^states: need distinct names"):
+        DiscretePOMDP(**tiger_arrays(states=("a", "a")))
+
+
+@pytest.mark.parametrize("b, message", [
+    ([0.7, 0.5], r"^b: sums to 1.2, not 1$"),
+    ([1.2, -0.2], r"^b\[1\]: probability -0.2 is negative$"),
+    ([0.2, 0.3, 0.5], r"^b: shape \(3,\), expected"),
+    ([np.nan, 1.0], r"^b\[0\]: nan is not a finite number$"),
+])
+def test_belief_off_the_simplex_is_named(b, message):
+    with pytest.raises(InputError, match=message):
+        belief_update(tiger(), np.array(b), "listen", "hear-left")
+
+
+def test_belief_set_off_the_simplex_names_the_row():
+    with pytest.raises(InputError, match=r"^beliefs\[1\]: row sums to 0.9, not 1$"):
+        pbvi(tiger(), np.array([[0.5, 0.5], [0.4, 0.5]]), 2)
+
+
+def test_unknown_action_impossible_observation_and_bad_horizon():
+    model = tiger()
+    with pytest.raises(InputError, match=r"^action: 'jump' is not one of open-left, open-right, listen$"):
+        belief_update(model, np.array([0.5, 0.5]), "jump", 0)
+    with pytest.raises(InputError, match=r"^observation: index 2 is outside 0..1$"):
+        belief_update(model, np.array([0.5, 0.5]), "listen", 2)
+    certain = DiscretePOMDP(**tiger_arrays(Z=np.stack([np.full((2, 2), 0.5)] * 2 + [np.eye(2)])))
+    with pytest.raises(InputError, match=r"^observation: 'hear-right' has probability 0"):
+        belief_update(certain, np.array([1.0, 0.0]), "listen", "hear-right")
+    with pytest.raises(InputError, match=r"^horizon: must be a non-negative integer, got -1$"):
+        exact_value_iteration(model, -1)
+
+
+# --- the notebook's exercise check ------------------------------------------------------
+
+def test_check_belief_update_passes_the_reference_and_names_mistakes():
+    assert check_belief_update(belief_update).passed
+
+    def stub(model, b, a, o):
+        raise NotImplementedError
+
+    assert "not done yet" in str(check_belief_update(stub))
+
+    def transposed(model, b, a, o):
+        unnormalised = b @ model.T[a].T * model.Z[a, :, o]
+        return unnormalised / unnormalised.sum()
+
+    def unnormalised(model, b, a, o):
+        return b @ model.T[a] * model.Z[a, :, o]
+
+    for wrong, words in [(transposed, "transpose"), (unnormalised, "sums to")]:
+        feedback = check_belief_update(wrong)
+        assert feedback.done and not feedback.passed and words in str(feedback)
