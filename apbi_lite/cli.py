@@ -70,7 +70,7 @@ def _run_study(args) -> int:
     result = study(_task(args), samples=args.samples, seeds=args.seeds, reading=_reading(args))
     if args.plot:
         from .files import write_atomic
-        from .plots import convergence_figure, png_bytes
+        from .study_plots import convergence_figure, png_bytes
 
         write_atomic(args.plot, png_bytes(convergence_figure(result)))
     if args.json:
