@@ -17,7 +17,7 @@ from pathlib import Path
 
 import nbformat
 
-#: Notebooks run with this as their working directory's parent, so ``notebooks/`` paths work.
+#: The Jupyter kernel the notebooks run in (make installs it into .venv).
 KERNEL = "python3"
 TIMEOUT_S = 300
 
