@@ -1,31 +1,129 @@
 """apbi_lite.discrete: the Tiger model, the belief update, exact value iteration and PBVI,
 checked by hand, against pomdp-py, and against each other (issue 6).
 
-How the comparison with pomdp-py is aligned (see benchmarks/bench_discrete.py):
+The pomdp-py peer is defined here (benchmarks/bench_discrete.py reuses it). pomdp-py
+offers two exact solvers, and they are not the same computation:
 
-* Model: pomdp-py's own Tiger example, whose listening transition leaks 1e-9 to the
-  other side; the peer removes that leak (it alone moves values by ~1e-8), and
-  ``test_tiger_matches_pomdp_py_example`` checks every other entry is the same.
-* Horizon: the package's horizon h is h rewards, the last discounted by gamma**(h-1);
-  pomdp-py's ``value_function.value(..., horizon=h)`` is the same (its horizon 1 is the
-  immediate reward alone), in float64, so the two agree to 1e-9 at gamma = 0.95.
-* ``pomdp_py.ValueIteration`` (all policy trees) stores gamma as float32 and discounts
-  reward t by gamma**(1+2+...+t), so it is compared at gamma = 1, where both quirks
-  vanish, and only for h <= 3 (h = 4 would be 14 348 907 trees).
+* ``pomdp_py.algorithms.value_function.value``: the recursion of section 2.1 over the
+  belief tree, in float64, with the usual discounting. Its horizon h is h rewards, the
+  last discounted by gamma**(h-1) (horizon 1 is the immediate reward alone), exactly the
+  package's horizon, so the two are compared at gamma = 0.95 to 1e-9.
+* ``pomdp_py.ValueIteration``: every policy tree, without pruning (3, 27, 2187,
+  14 348 907 ... trees for Tiger), each with its values per state (an alpha-vector). It
+  stores the discount as a C float (float32) and weights the subtree below depth d by
+  gamma**d, so reward t gets gamma**(1 + 2 + ... + t): it agrees with the textbook value
+  only at gamma = 1 or h <= 2 (and then to float32). It is compared at gamma = 1, where
+  both quirks vanish, for h <= 3.
+
+The model is pomdp-py's own Tiger example, whose listening transition leaks 1e-9 to the
+other side; the peer removes that leak (it alone moves values by ~1e-8), and
+``test_tiger_matches_pomdp_py_example`` checks every other entry is the same. Random
+three-state models, rewritten entry by entry as pomdp-py tables, catch index mix-ups
+that Tiger's symmetry would hide.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
+import pomdp_py
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from pomdp_py.algorithms.value_function import value as belief_tree_value
+from pomdp_py.problems.tiger import tiger_problem as pomdp_py_tiger_example
+from pomdp_py.utils import templates
 
 from apbi_lite.discrete import (DiscretePOMDP, belief_update, exact_backup, exact_value_iteration,
                                 expand_beliefs, observation_probabilities, pbvi, prune, tiger, value)
 from apbi_lite.errors import InputError
 from apbi_lite.exercises import check_belief_update
-from benchmarks.bench_discrete import pomdp_py_tabular, pomdp_py_tiger
+
+# --- the pomdp-py peer -------------------------------------------------------------
+
+class _LeakFreeTigerTransition(pomdp_py_tiger_example.TransitionModel):
+    """pomdp-py's Tiger transition, except that listening keeps the tiger where it is
+    with probability 1, not 1 - 1e-9: the leak alone moves the values by ~1e-8."""
+
+    def probability(self, next_state, state, action):
+        if action.name == "listen":
+            return float(next_state == state)
+        return super().probability(next_state, state, action)
+
+
+@dataclass
+class PomdpPyPeer:
+    """A POMDP as pomdp-py objects, listed in the package's index order, so that beliefs
+    and alpha-vectors can be handed back and forth as arrays."""
+
+    states: list
+    actions: list
+    observations: list
+    transition_model: pomdp_py.TransitionModel
+    observation_model: pomdp_py.ObservationModel
+    reward_model: pomdp_py.RewardModel
+    gamma: float
+
+    def histogram(self, b: np.ndarray) -> pomdp_py.Histogram:
+        return pomdp_py.Histogram({s: float(p) for s, p in zip(self.states, b)})
+
+    def value(self, b: np.ndarray, horizon: int) -> float:
+        """The optimal ``horizon``-step value at ``b`` by pomdp-py's belief-tree recursion."""
+        return belief_tree_value(self.histogram(b), self.states, self.actions, self.observations,
+                                 self.transition_model, self.observation_model, self.reward_model,
+                                 self.gamma, horizon=horizon)
+
+    def policy_tree_vectors(self, horizon: int) -> np.ndarray:
+        """One row per policy tree that ``pomdp_py.ValueIteration`` enumerates: its values
+        per state, i.e. an (unpruned) alpha-vector. See the module docstring on gamma."""
+        agent = pomdp_py.Agent(self.histogram(np.full(len(self.states), 1 / len(self.states))),
+                               templates.UniformPolicyModel(self.actions), self.transition_model,
+                               self.observation_model, self.reward_model)
+        planner = pomdp_py.ValueIteration(horizon=horizon, discount_factor=self.gamma)
+        trees = planner._build_policy_trees(1, agent)  # what plan() maximises over
+        return np.array([[tree.values[s] for s in self.states] for tree in trees])
+
+    def belief_update(self, b: np.ndarray, action: int, observation: int) -> np.ndarray:
+        updated = pomdp_py.update_histogram_belief(self.histogram(b), self.actions[action],
+                                                   self.observations[observation],
+                                                   self.observation_model, self.transition_model)
+        return np.array([updated[s] for s in self.states])
+
+
+def pomdp_py_tiger(gamma: float = 0.95) -> PomdpPyPeer:
+    """pomdp-py's own Tiger example (listen noise 0.15), in the package's order: states
+    (tiger-left, tiger-right), actions (open-left, open-right, listen), observations
+    (tiger-left, tiger-right) for the package's (hear-left, hear-right). The one change
+    is the leak-free listening transition above."""
+    example = pomdp_py_tiger_example
+    return PomdpPyPeer(
+        states=[example.TigerState(s) for s in ("tiger-left", "tiger-right")],
+        actions=[example.TigerAction(a) for a in ("open-left", "open-right", "listen")],
+        observations=[example.TigerObservation(o) for o in ("tiger-left", "tiger-right")],
+        transition_model=_LeakFreeTigerTransition(),
+        observation_model=example.ObservationModel(noise=0.15),
+        reward_model=example.RewardModel(),
+        gamma=gamma,
+    )
+
+
+def pomdp_py_tabular(model: DiscretePOMDP) -> PomdpPyPeer:
+    """Any package model rewritten as pomdp-py's tabular models, entry by entry."""
+    S = [templates.SimpleState(s) for s in model.states]
+    A = [templates.SimpleAction(a) for a in model.actions]
+    O = [templates.SimpleObservation(o) for o in model.observations]
+    return PomdpPyPeer(
+        states=S, actions=A, observations=O,
+        transition_model=templates.TabularTransitionModel(
+            {(S[s], A[a], S[t]): model.T[a, s, t] for a, s, t in np.ndindex(model.T.shape)}),
+        observation_model=templates.TabularObservationModel(
+            {(S[t], A[a], O[o]): model.Z[a, t, o] for a, t, o in np.ndindex(model.Z.shape)}),
+        reward_model=templates.TabularRewardModel(
+            {(S[s], A[a]): model.R[s, a] for s, a in np.ndindex(model.R.shape)}),
+        gamma=model.gamma,
+    )
+
 
 HORIZONS = (1, 2, 3, 4)
 SEVERAL = [0.0, 0.1, 0.3, 0.5, 0.62, 0.85, 0.97, 1.0]  # b(tiger-left)
