@@ -6,6 +6,9 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 TORCH  := torch==2.13.0
+# The book's scripts (MathJax, the widget renderer, require.js) come from npm, pinned by
+# book-assets/package-lock.json, so the built pages need no network.
+BOOK_JS := book-assets/node_modules/.package-lock.json
 
 .PHONY: help venv test study book notebooks student lab bench clean
 
@@ -28,13 +31,16 @@ $(STAMP): pyproject.toml
 	$(PY) -m ipykernel install --sys-prefix --name python3 >/dev/null
 	touch $@
 
-test: $(STAMP)
+$(BOOK_JS): book-assets/package.json book-assets/package-lock.json
+	npm ci --prefix book-assets --no-audit --no-fund --loglevel=error
+
+test: $(STAMP) $(BOOK_JS)
 	$(PY) -m pytest tests notebooks --nbval-lax
 
 study: $(STAMP)
 	$(VENV)/bin/apbi-lite study --plot build/convergence.png
 
-book: $(STAMP)
+book: $(STAMP) $(BOOK_JS)
 	$(PY) -m apbi_lite.book build notebooks build/book
 
 notebooks: $(STAMP)
@@ -50,4 +56,4 @@ bench: $(STAMP)
 	$(PY) -m benchmarks
 
 clean:
-	rm -rf build
+	rm -rf build book-assets/node_modules

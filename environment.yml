@@ -17,7 +17,6 @@ dependencies:
   - nbclient>=0.9
   - nbformat>=5.9
   - sympy>=1.12
-  - jupyter-server-mathjax>=0.2.6
   - pytorch>=2.1
   - pytest>=7.4
   - hypothesis>=6.80

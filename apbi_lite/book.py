@@ -11,8 +11,13 @@ compares) but no widget state: that is saved only into the book's pages.
 from __future__ import annotations
 
 import argparse
+import html
+import re
+import shutil
 import sys
+import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import nbformat
@@ -20,6 +25,35 @@ import nbformat
 #: The Jupyter kernel the notebooks run in (make installs it into .venv).
 KERNEL = "python3"
 TIMEOUT_S = 300
+#: The book's page template (JupyterLab's export plus navigation), shipped as package data.
+TEMPLATE_DIR = Path(__file__).parent / "data" / "book_template"
+#: Where ``npm ci --prefix book-assets`` puts MathJax, the widget renderer and require.js.
+JS_MODULES = Path(__file__).resolve().parents[1] / "book-assets" / "node_modules"
+#: The script URLs a page uses, all inside the book's own static/ folder.
+MATHJAX_URL = "static/mathjax/tex-svg.js"
+REQUIRE_JS_URL = "static/require.js"
+WIDGET_RENDERER_URL = "static/html-manager/embed-amd.js"
+
+
+@dataclass(frozen=True)
+class Chapter:
+    """A notebook's place in the book: its file, its page, title and one-line summary."""
+
+    path: Path
+    title: str
+    summary: str
+
+    @property
+    def href(self) -> str:
+        return self.path.with_suffix(".html").name
+
+    @classmethod
+    def of(cls, path: Path, nb: nbformat.NotebookNode) -> "Chapter":
+        """Title and summary from the first cell: ``# NN · Title`` and an ``*italic*`` line."""
+        first = next((c.source for c in nb.cells if c.cell_type == "markdown"), "")
+        title = next((line[2:].strip() for line in first.splitlines() if line.startswith("# ")), path.stem)
+        summary = next((m.group(1) for line in first.splitlines() if (m := re.fullmatch(r"\*([^*].*)\*", line.strip()))), "")
+        return cls(path, title, summary)
 
 
 def notebook_paths(folder: str | Path) -> list[Path]:
@@ -68,6 +102,88 @@ def write_student_copies(paths: list[Path], out: Path) -> None:
         print(f"wrote {out / path.name}")
 
 
+def copy_assets(static: Path, js_modules: Path = JS_MODULES) -> None:
+    """Copy MathJax, require.js and the widget renderer into the book, so pages read offline."""
+    renderer = js_modules / "@jupyter-widgets" / "html-manager" / "dist"
+    require = js_modules / "requirejs" / "require.js"
+    mathjax = js_modules / "mathjax" / "es5"
+    if not all(p.exists() for p in (renderer / "embed-amd.js", require, mathjax / "tex-svg.js")):
+        raise SystemExit(f"book: the book's scripts are missing from {js_modules}; run: npm ci --prefix book-assets")
+    shutil.copytree(mathjax, static / "mathjax")
+    shutil.copytree(renderer, static / "html-manager", ignore=shutil.ignore_patterns("*.map", "embed.js*"))
+    shutil.copy(require, static / "require.js")
+
+
+def exporter():
+    """nbconvert's HTML exporter on the book's template, pointed at the local scripts."""
+    from nbconvert import HTMLExporter
+
+    return HTMLExporter(extra_template_basedirs=[str(TEMPLATE_DIR.parent)], template_name=TEMPLATE_DIR.name,
+                        mathjax_url=MATHJAX_URL, require_js_url=REQUIRE_JS_URL, widget_renderer_url=WIDGET_RENDERER_URL)
+
+
+def index_page(chapters: list[Chapter]) -> str:
+    """The contents page: each notebook's title and one-line summary, linked."""
+    items = "\n".join(f'  <li><a href="{c.href}">{html.escape(c.title)}</a><p>{html.escape(c.summary)}</p></li>'
+                      for c in chapters)
+    return f"""<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1.0">
+<title>apbi-lite: Adaptive Point-Based Value Iteration, a notebook book</title>
+<style>
+  body {{ font: 16px/1.5 system-ui, sans-serif; max-width: 50em; margin: 2em auto; padding: 0 1em; color: #222; }}
+  ol {{ padding-left: 1.2em; }} li {{ margin: 0.8em 0; }} li p {{ margin: 0.2em 0; color: #555; }}
+  a {{ color: #1a5fb4; font-weight: 600; text-decoration: none; }}
+</style>
+</head>
+<body>
+<h1>apbi-lite</h1>
+<p>Notebooks on <em>Adaptive Point-Based Value Iteration for Continuous States POMDP in Goal-Directed
+Imitation Learning</em> (APBI): from POMDP basics to the paper's belief, reward and backup, its
+algorithms step by step, what its ambiguities mean for its numbers, the sample-count study, adaptive
+sampling, and the arm pouring water.</p>
+<ol>
+{items}
+</ol>
+</body>
+</html>
+"""
+
+
+def build_book(folder: Path, out: Path, js_modules: Path = JS_MODULES) -> None:
+    """Execute every notebook (widget state kept) and write the book to ``out``.
+
+    The book is assembled in a temporary folder beside ``out`` and moved into place only
+    when every notebook ran: a failing notebook fails the build and leaves no book.
+    """
+    paths = notebook_paths(folder)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}."))
+    try:
+        copy_assets(work / "static", js_modules)
+        notebooks = [nbformat.read(p, as_version=4) for p in paths]
+        chapters = [Chapter.of(p, nb) for p, nb in zip(paths, notebooks)]
+        export = exporter()
+        for i, (chapter, nb) in enumerate(zip(chapters, notebooks)):
+            start = time.perf_counter()
+            print(f"[{i + 1}/{len(paths)}] {chapter.path.name} ...", end=" ", flush=True)
+            nb = execute(nb, chapter.path.parent, store_widget_state=True)
+            nav = {"prev": chapters[i - 1] if i > 0 else None, "next": chapters[i + 1] if i + 1 < len(chapters) else None}
+            body, _ = export.from_notebook_node(nb, resources={"book_nav": nav, "metadata": {"name": chapter.title}})
+            (work / chapter.href).write_text(body, encoding="utf-8")
+            print(f"{time.perf_counter() - start:.1f} s", flush=True)
+        (work / "index.html").write_text(index_page(chapters), encoding="utf-8")
+        if out.exists():
+            shutil.rmtree(out)
+        work.rename(out)
+    except BaseException:
+        shutil.rmtree(work, ignore_errors=True)
+        raise
+    print(f"book written to {out / 'index.html'}")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m apbi_lite.book", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -76,12 +192,17 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("student", help="write copies without the solutions")
     p.add_argument("folder")
     p.add_argument("out")
+    p = sub.add_parser("build", help="execute every notebook and write the static HTML book")
+    p.add_argument("folder")
+    p.add_argument("out")
     args = parser.parse_args(argv)
     if args.command == "execute":
         paths = [q for p in map(Path, args.paths) for q in (notebook_paths(p) if p.is_dir() else [p])]
         execute_in_place(paths)
     elif args.command == "student":
         write_student_copies(notebook_paths(args.folder), Path(args.out))
+    else:
+        build_book(Path(args.folder), Path(args.out))
     return 0
 
 

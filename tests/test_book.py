@@ -1,0 +1,115 @@
+"""The static book, built from the notebooks and read in a real browser with no network.
+
+Needs Debian's chromium (``.ci/run`` installs it). Outside CI the browser tests skip,
+saying so, when it is missing; in CI (``CI`` set) they fail instead.
+"""
+
+import html
+import os
+import shutil
+from pathlib import Path
+from urllib.parse import unquote, urlparse
+
+import nbformat
+import pytest
+
+from apbi_lite import book
+
+ROOT = Path(__file__).resolve().parents[1]
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+                 "--disable-component-update", "--disable-sync"]
+
+
+@pytest.fixture(scope="session")
+def built_book(tmp_path_factory):
+    out = tmp_path_factory.mktemp("book") / "book"
+    book.build_book(ROOT / "notebooks", out)
+    return out
+
+
+@pytest.fixture(scope="session")
+def browser():
+    if not Path(CHROMIUM).exists():
+        if os.environ.get("CI"):
+            pytest.fail(f"chromium is missing at {CHROMIUM}; CI must install it (apt-get install chromium)")
+        pytest.skip("no chromium on this machine (apt-get install chromium); the browser checks run in CI")
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        yield browser
+        browser.close()
+
+
+def pages(built_book):
+    return sorted(built_book.glob("*.html"))
+
+
+def open_offline(browser, path: Path):
+    """Load a page with every non-file request refused; return the page and what went wrong."""
+    context = browser.new_context()
+    problems = []
+    context.route(lambda url: not url.startswith("file:"), lambda route: (problems.append(f"network: {route.request.url}"),
+                                                                         route.abort()))
+    page = context.new_page()
+    page.on("console", lambda m: m.type == "error" and problems.append(f"console: {m.text}"))
+    page.on("pageerror", lambda e: problems.append(f"script error: {e}"))
+    page.on("requestfailed", lambda r: r.url.startswith("file:") and problems.append(f"missing file: {r.url}"))
+    page.goto(path.as_uri(), wait_until="load")
+    page.wait_for_timeout(1500)  # MathJax and the widget renderer finish after load
+    return page, problems
+
+
+def test_the_book_has_a_contents_page_listing_every_notebook(built_book):
+    index = (built_book / "index.html").read_text()
+    for path in book.notebook_paths(ROOT / "notebooks"):
+        chapter = book.Chapter.of(path, nbformat.read(path, as_version=4))
+        assert f'href="{chapter.href}"' in index and (built_book / chapter.href).exists()
+        assert chapter.summary and html.escape(chapter.summary) in index, f"{path.name} has no one-line summary"
+
+
+def test_every_page_loads_offline_with_no_errors(built_book, browser):
+    for path in pages(built_book):
+        page, problems = open_offline(browser, path)
+        assert problems == [], f"{path.name}: {problems}"
+        page.context.close()
+
+
+def test_every_notebook_page_shows_its_figures_math_and_widgets(built_book, browser):
+    for path in pages(built_book):
+        if path.name == "index.html":
+            continue
+        page, _ = open_offline(browser, path)
+        images = page.eval_on_selector_all("img", "els => els.map(e => e.complete && e.naturalWidth > 0)")
+        assert images and all(images), f"{path.name}: figures not shown ({images})"
+        html = path.read_text()
+        if "application/vnd.jupyter.widget-state+json" in html:
+            assert page.locator(".jupyter-widgets").count() > 0, f"{path.name}: widgets not rendered"
+        if "$" in page.inner_text("main"):
+            raw = page.evaluate("() => document.querySelectorAll('mjx-container svg').length")
+            assert raw > 0, f"{path.name}: math left as raw TeX"
+        page.context.close()
+
+
+def test_every_link_in_the_book_resolves(built_book, browser):
+    for path in pages(built_book):
+        page, _ = open_offline(browser, path)
+        hrefs = page.eval_on_selector_all("a[href]", "els => els.map(e => e.href)")
+        for href in hrefs:
+            url = urlparse(href)
+            if url.scheme == "file":
+                assert Path(unquote(url.path)).exists(), f"{path.name}: broken link {href}"
+        page.context.close()
+
+
+def test_a_failing_notebook_fails_the_build_and_leaves_no_book(tmp_path):
+    folder = tmp_path / "nb"
+    folder.mkdir()
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell("# 01 · Broken\n*fails*"),
+                                         nbformat.v4.new_code_cell("raise ValueError('deliberate')")])
+    nbformat.write(nb, folder / "01_broken.ipynb")
+    with pytest.raises(Exception, match="deliberate"):
+        book.build_book(folder, tmp_path / "out")
+    assert not (tmp_path / "out").exists()
+    assert [p.name for p in tmp_path.iterdir()] == ["nb"]
