@@ -69,7 +69,7 @@ def execute(nb: nbformat.NotebookNode, cwd: Path, store_widget_state: bool = Fal
     from nbclient import NotebookClient
 
     client = NotebookClient(nb, timeout=TIMEOUT_S, kernel_name=KERNEL, resources={"metadata": {"path": str(cwd)}},
-                            store_widget_state=store_widget_state)
+                            store_widget_state=store_widget_state, record_timing=False)
     client.execute()
     if not store_widget_state:
         nb.metadata.pop("widgets", None)
