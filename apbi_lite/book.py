@@ -68,8 +68,11 @@ def execute(nb: nbformat.NotebookNode, cwd: Path, store_widget_state: bool = Fal
     """Run every cell in a fresh kernel; a failing cell raises (and fails the build)."""
     from nbclient import NotebookClient
 
+    # nbclient always records widget state: its Output-widget mimic writes what an Output
+    # widget captures (an explorer's figure) into that state and raises KeyError when it is
+    # off. The state is dropped below when it is not wanted.
     client = NotebookClient(nb, timeout=TIMEOUT_S, kernel_name=KERNEL, resources={"metadata": {"path": str(cwd)}},
-                            store_widget_state=store_widget_state, record_timing=False)
+                            store_widget_state=True, record_timing=False)
     client.execute()
     if not store_widget_state:
         nb.metadata.pop("widgets", None)
