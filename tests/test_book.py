@@ -57,7 +57,8 @@ def open_offline(browser, path: Path):
     page.on("pageerror", lambda e: problems.append(f"script error: {e}"))
     page.on("requestfailed", lambda r: r.url.startswith("file:") and problems.append(f"missing file: {r.url}"))
     page.goto(path.as_uri(), wait_until="load")
-    page.wait_for_timeout(1500)  # MathJax and the widget renderer finish after load
+    page.evaluate("() => window.MathJax && MathJax.startup ? MathJax.startup.promise : null")
+    page.wait_for_timeout(1000)  # the widget renderer starts after load
     return page, problems
 
 
@@ -86,9 +87,10 @@ def test_every_notebook_page_shows_its_figures_math_and_widgets(built_book, brow
         html = path.read_text()
         if "application/vnd.jupyter.widget-state+json" in html:
             assert page.locator(".jupyter-widgets").count() > 0, f"{path.name}: widgets not rendered"
-        if "$" in page.inner_text("main"):
-            raw = page.evaluate("() => document.querySelectorAll('mjx-container svg').length")
-            assert raw > 0, f"{path.name}: math left as raw TeX"
+        prose = page.eval_on_selector_all(".jp-MarkdownOutput", "els => els.map(e => e.innerText).join(' ')")
+        assert "$" not in prose, f"{path.name}: math left as raw TeX"
+        if "$" in html:
+            assert page.locator("mjx-container svg").count() > 0, f"{path.name}: no typeset math"
         page.context.close()
 
 
