@@ -1,0 +1,23 @@
+"""The pour of section 5.1 in 3-D: a Barrett WAM with a BarrettHand carries out the APBI
+policy, and the water lands where the policy puts it (or does not).
+
+- ``model``: the shipped URDF (``apbi_lite/data/wam7.urdf``), Barrett's DH table, the
+  joint limits, the shapes drawn, the grasp.
+- ``kinematics``: forward and inverse kinematics through pytorch-kinematics.
+- ``trajectory``: the policy frame convention, the pour's waypoints and their IK.
+- ``water``: where the stream lands.
+- ``scene``: the meshcat animation and its static HTML page.
+- ``command``: the ``apbi-lite pour`` subcommand.
+
+Importing this package loads neither torch, pytorch-kinematics nor meshcat; the
+functions load them on first use.
+"""
+
+from apbi_lite.robot.kinematics import forward_kinematics, inverse_kinematics, jacobian, pose_errors
+from apbi_lite.robot.model import JOINT_LIMITS
+from apbi_lite.robot.trajectory import Layout, PourTrajectory, UnreachablePoseError, plan_pour
+
+__all__ = [
+    "JOINT_LIMITS", "Layout", "PourTrajectory", "UnreachablePoseError", "forward_kinematics", "inverse_kinematics",
+    "jacobian", "plan_pour", "pose_errors",
+]
