@@ -1,0 +1,240 @@
+"""The pour in meshcat: the table, arm and hand (drawn from the URDF's own shapes at the
+poses pytorch-kinematics solves), both glasses and their water, the stream, the sensor
+intervals, the policy frame and the pour point, animated over the whole trajectory and
+exported as one self-contained static HTML page.
+
+A meshcat ``Visualizer`` starts a server subprocess; :func:`visualizer` is the only way
+this package opens one, and it kills the server on exit (meshcat 0.3.2's own
+``Visualizer.close`` fails: its window has no ``close``).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import math
+from collections.abc import Iterator
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from apbi_lite.robot.kinematics import link_poses, on_one_torch_thread
+from apbi_lite.robot.model import GLASS_HEIGHT, GLASS_LINK, GLASS_RADIUS, fixed_offset, link_shapes
+from apbi_lite.robot.trajectory import PourTrajectory
+from apbi_lite.robot.water import INNER_RADIUS, stream_points, stream_velocity
+
+if TYPE_CHECKING:
+    import meshcat
+
+    from apbi_lite.task import Task
+
+FPS = 30
+FILL = 0.8  # the full glass's water, as a fraction of its height
+TABLE_SIZE = (1.1, 1.3, 0.04)
+TABLE_CENTRE = (0.45, 0.0)
+HIDDEN = 1e-4  # meshcat cannot hide by animation: shrink to (almost) nothing instead
+SENSOR_COLOURS = (0xD62728, 0x1F77B4, 0x2CA02C, 0x9467BD)  # main (the demonstrator), observers 1-3
+
+
+@contextlib.contextmanager
+def visualizer() -> Iterator["meshcat.Visualizer"]:
+    """A meshcat Visualizer whose server subprocess is killed, and whose socket is
+    closed, when the block ends, however it ends. Its banner (the URL) is not printed."""
+    import meshcat
+
+    with contextlib.redirect_stdout(io.StringIO()):
+        vis = meshcat.Visualizer()
+    window = vis.window
+    try:
+        yield vis
+    finally:
+        window.zmq_socket.close(linger=0)
+        window.server_proc.kill()
+        window.server_proc.wait()
+        for pipe in (window.server_proc.stdout, window.server_proc.stderr):
+            pipe.close()
+
+
+def _rotation_y_to_z() -> np.ndarray:
+    """three.js cylinders lie along y; URDF and our glasses along z."""
+    turn = np.eye(4)
+    turn[1:3, 1:3] = [[0.0, -1.0], [1.0, 0.0]]
+    return turn
+
+
+def _geometry(kind: str, size: tuple[float, ...]):
+    import meshcat.geometry as g
+
+    if kind == "box":
+        return g.Box(list(size))
+    if kind == "cylinder":
+        return g.Cylinder(size[1], size[0])
+    return g.Sphere(size[0])
+
+
+def _rgb(rgba: tuple[float, ...]) -> int:
+    r, g, b = (int(round(255 * c)) for c in rgba[:3])
+    return (r << 16) | (g << 8) | b
+
+
+def _translation(xyz) -> np.ndarray:
+    pose = np.eye(4)
+    pose[:3, 3] = xyz
+    return pose
+
+
+def _add_robot(vis: "meshcat.Visualizer") -> list[str]:
+    """Every URDF <visual>, under one node per link; returns the link names drawn."""
+    import meshcat.geometry as g
+
+    links: list[str] = []
+    for i, shape in enumerate(link_shapes()):
+        node = vis["robot"][shape.link][str(i)]
+        node.set_object(_geometry(shape.kind, shape.size),
+                        g.MeshLambertMaterial(color=_rgb(shape.rgba), opacity=shape.rgba[3]))
+        node.set_transform(shape.origin @ (_rotation_y_to_z() if shape.kind == "cylinder" else np.eye(4)))
+        if shape.link not in links:
+            links.append(shape.link)
+    return links
+
+
+def _add_glass(vis: "meshcat.Visualizer", name: str, fill: float) -> None:
+    """A glass (frame at mid-height on its axis) with a water column whose height is the
+    ``level`` node's z scale: 1 = ``FILL`` of the glass."""
+    import meshcat.geometry as g
+
+    glass = vis[name]
+    glass["shell"].set_object(g.Cylinder(GLASS_HEIGHT, GLASS_RADIUS),
+                              g.MeshPhongMaterial(color=0xC8D2DC, opacity=0.35, depthWrite=False))
+    glass["shell"].set_transform(_rotation_y_to_z())
+    column = FILL * GLASS_HEIGHT
+    level = glass["level"]
+    level.set_transform(_translation([0.0, 0.0, -GLASS_HEIGHT / 2 + 0.002]))
+    level["water"].set_object(g.Cylinder(column, INNER_RADIUS - 0.001), g.MeshLambertMaterial(color=0x1565C0, opacity=0.85))
+    level["water"].set_transform(_translation([0.0, 0.0, column / 2]) @ _rotation_y_to_z())
+    level.set_property("scale", [1.0, 1.0, max(fill, HIDDEN)])
+
+
+def _add_sensors(vis: "meshcat.Visualizer", task: "Task", origin: np.ndarray) -> None:
+    """Table 1's intervals as translucent boxes in the policy frame: main sensor first."""
+    import meshcat.geometry as g
+
+    for i, sensor in enumerate((task.main, *task.observers)):
+        low = np.array([sensor[a][0] for a in ("x", "y", "z")]) / 1000.0
+        high = np.array([sensor[a][1] for a in ("x", "y", "z")]) / 1000.0
+        node = vis["sensors"]["main" if i == 0 else f"observer{i}"]
+        node.set_object(g.Box(list(np.maximum(high - low, 0.0005))),
+                        g.MeshLambertMaterial(color=SENSOR_COLOURS[i % len(SENSOR_COLOURS)], opacity=0.25))
+        node.set_transform(_translation(origin + (low + high) / 2))
+
+
+def _add_policy_frame(vis: "meshcat.Visualizer", task: "Task", origin: np.ndarray, lip: np.ndarray) -> None:
+    """The policy frame's axes at its origin, its range as a wireframe box, the pour point."""
+    import meshcat.geometry as g
+
+    span = np.array([task.ranges[a][1] - task.ranges[a][0] for a in ("x", "y", "z")]) / 1000.0
+    start = np.array([task.ranges[a][0] for a in ("x", "y", "z")]) / 1000.0
+    vis["policy"]["axes"].set_object(g.triad(0.05))
+    vis["policy"]["axes"].set_transform(_translation(origin))
+    vis["policy"]["range"].set_object(g.Box(list(span)), g.MeshBasicMaterial(color=0x888888, wireframe=True, opacity=0.5))
+    vis["policy"]["range"].set_transform(_translation(origin + start + span / 2))
+    vis["policy"]["pour point"].set_object(g.Sphere(0.004), g.MeshLambertMaterial(color=0xFFB000))
+    vis["policy"]["pour point"].set_transform(_translation(lip))
+
+
+def _add_stream(vis: "meshcat.Visualizer", trajectory: PourTrajectory) -> np.ndarray | None:
+    """Drops along the stream, under one node shown only while pouring; if the water misses
+    the glass it runs on to the table, where a puddle grows. Returns the puddle's centre."""
+    import meshcat.geometry as g
+
+    layout, outcome = trajectory.layout, trajectory.outcome
+    floor = layout.rim_height if outcome.lands_in_glass else layout.table_height
+    points = stream_points(trajectory.lip, stream_velocity(trajectory.glass_axis), floor, count=14)
+    material = g.MeshLambertMaterial(color=0x1565C0, opacity=0.9)
+    for i, point in enumerate(points):
+        vis["stream"][str(i)].set_object(g.Sphere(0.004), material)
+        vis["stream"][str(i)].set_transform(_translation(point))
+    vis["stream"].set_property("scale", [HIDDEN] * 3)
+    if outcome.lands_in_glass:
+        return None
+    vis["puddle"]["water"].set_object(g.Cylinder(0.002, 0.06), material)
+    vis["puddle"]["water"].set_transform(_rotation_y_to_z())
+    vis["puddle"].set_transform(_translation([points[-1][0], points[-1][1], layout.table_height + 0.001]))
+    vis["puddle"].set_property("scale", [HIDDEN] * 3)
+    return points[-1]
+
+
+def _set_camera(vis: "meshcat.Visualizer", scene: "meshcat.Visualizer", look_at: np.ndarray) -> None:
+    """Aim the camera at ``look_at`` (world). This viewer's orbit controls always look at
+    the origin, so the scene is shifted to put ``look_at`` there."""
+    scene.set_transform(_translation(-look_at))
+    # the camera's position is in three.js' y-up frame: world (x, y, z) is (x, z, -y) there
+    vis["/Cameras/default/rotated/<object>"].set_property("position", [0.3, 0.2, -0.5])
+    for hidden in ("/Axes", "/Grid"):
+        vis[hidden].set_property("visible", False)
+    vis["/Background"].set_property("top_color", [0.97, 0.97, 0.98])
+    vis["/Background"].set_property("bottom_color", [0.78, 0.80, 0.84])
+
+
+@on_one_torch_thread
+def draw_pour(vis: "meshcat.Visualizer", trajectory: PourTrajectory, task: "Task") -> None:
+    """Draw the pour into ``vis`` and attach its animation (looping)."""
+    import meshcat.animation as animation
+    import meshcat.geometry as g
+
+    layout, waypoints = trajectory.layout, trajectory.waypoints
+    scene = vis["pour"]
+    scene["table"].set_object(g.Box(list(TABLE_SIZE)), g.MeshLambertMaterial(color=0xB08A5A))
+    scene["table"].set_transform(_translation([*TABLE_CENTRE, layout.table_height - TABLE_SIZE[2] / 2]))
+    links = _add_robot(scene)
+    _add_glass(scene, "source", 1.0)
+    _add_glass(scene, "target", 0.0)
+    scene["target"].set_transform(_translation([*layout.target, layout.table_height + GLASS_HEIGHT / 2]))
+    origin = layout.policy_origin()
+    _add_sensors(scene, task, origin)
+    _add_policy_frame(scene, task, origin, layout.lip_target(trajectory.policy))
+    puddle = _add_stream(scene, trajectory)
+    _set_camera(vis, scene, np.array([0.5, 0.0, 0.18]))
+
+    poses = link_poses(trajectory.q, waypoints.closures)
+    # the glass sits at the grasp point, pushed out along the approach while the hand is backed off
+    back = np.zeros((len(waypoints.backs), 4, 4))
+    back[:] = np.eye(4)
+    back[:, 2, 3] = waypoints.backs
+    glass = poses["wam_flange"] @ back @ fixed_offset(GLASS_LINK)
+    inside = trajectory.outcome.lands_in_glass
+    pour = [i for i, phase in enumerate(waypoints.phases) if phase == "pour"]
+    for link in links:
+        scene["robot"][link].set_transform(poses[link][0])
+    scene["source"].set_transform(glass[0])
+
+    anim = animation.Animation(default_framerate=FPS)
+    for i, time in enumerate(waypoints.times):
+        frame = anim.at_frame(scene, time * FPS)
+        for link in links:
+            frame["robot"][link].set_transform(poses[link][i])
+        frame["source"].set_transform(glass[i])
+        left = 1.0 - waypoints.poured[i]
+        frame["source"]["level"].set_property("scale", "vector3", [1.0, 1.0, max(left, HIDDEN)])
+        frame["target"]["level"].set_property("scale", "vector3", [1.0, 1.0, max(waypoints.poured[i] if inside else 0, HIDDEN)])
+        if puddle is not None:
+            frame["puddle"].set_property("scale", "vector3", [max(waypoints.poured[i], HIDDEN)] * 2 + [1.0])
+    start, end = waypoints.times[pour[0] - 1], waypoints.times[pour[-1]]
+    for time, scale in ((start, HIDDEN), (start + 0.05, 1.0), (end, 1.0), (end + 0.05, HIDDEN)):
+        anim.at_frame(scene, time * FPS)["stream"].set_property("scale", "vector3", [scale] * 3)
+    vis.set_animation(anim, play=True, repetitions=1000)
+
+
+def pour_page(trajectory: PourTrajectory, task: "Task") -> str:
+    """The animated pour as one self-contained HTML page (viewer script inlined, no server)."""
+    with visualizer() as vis:
+        draw_pour(vis, trajectory, task)
+        return vis.static_html()
+
+
+def embed(html: str, height: int = 480) -> str:
+    """HTML that shows ``html`` (a static page) in an iframe ``srcdoc``: it survives
+    notebook-to-HTML export; the leading div avoids IPython's iframe warning."""
+    escaped = html.replace("&", "&amp;").replace('"', "&quot;")
+    return (f'<div style="height: {height}px; width: 100%"><iframe srcdoc="{escaped}" '
+            f'style="width: 100%; height: 100%; border: none"></iframe></div>')

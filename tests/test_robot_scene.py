@@ -1,0 +1,208 @@
+"""The pour's page and command: a self-contained page, no meshcat server left behind,
+``pour --json`` and its atomic write, and the page playing in headless Chromium."""
+
+import argparse
+import io
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import apbi_lite
+from apbi_lite.errors import InputError
+from apbi_lite.robot import plan_pour
+from apbi_lite.robot import command
+from apbi_lite.robot.scene import pour_page, visualizer
+
+CHROMIUM = "/usr/bin/chromium"
+CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+                 "--disable-component-update", "--disable-sync"]
+JSON_KEYS = {"policy", "waypoints", "max_position_error_mm", "max_rotation_error_deg", "max_joint_step_deg",
+             "within_limits", "landing_offset_mm", "lands_in_glass", "html_bytes"}
+
+
+def meshcat_servers_of_this_process() -> list[int]:
+    """pids of meshcat server processes whose parent is this test process."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            cmdline = (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode()
+            ppid = int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1])
+        except (OSError, ValueError, IndexError):
+            continue
+        if ppid == os.getpid() and ("meshcat.servers.zmqserver" in cmdline or "meshcat-server" in cmdline):
+            found.append(int(entry.name))
+    return found
+
+
+@pytest.fixture(scope="module")
+def trajectory():
+    return plan_pour({"x": 37.0, "y": 43.0, "z": 40.0})
+
+
+@pytest.fixture(scope="module")
+def page(trajectory, tmp_path_factory):
+    html = pour_page(trajectory, apbi_lite.paper_task())
+    path = tmp_path_factory.mktemp("page") / "pour.html"
+    path.write_text(html)
+    return path
+
+
+def test_the_page_is_self_contained_and_small(page):
+    html = page.read_text()
+    assert len(html.encode()) <= 1_500_000
+    assert not re.search(r"<(script|link|img|iframe)[^>]*\b(src|href)\s*=", html, re.I)
+    assert not re.search(r"url\(\s*['\"]?(https?:)?//", html, re.I)
+    fetches = re.findall(r"fetch\(\s*[\"']([^\"']{0,5})", html)
+    assert fetches and set(fetches) == {"data:"}  # every scene command is inline
+    assert "MeshCat.Viewer" in html
+
+
+def test_a_visualizer_leaves_no_server_even_when_its_block_fails():
+    with pytest.raises(RuntimeError):
+        with visualizer() as vis:
+            server = vis.window.server_proc
+            assert server.poll() is None
+            raise RuntimeError("drawing failed")
+    assert server.poll() is not None
+    assert meshcat_servers_of_this_process() == []
+
+
+def _pour_args(*argv: str) -> argparse.Namespace:
+    parser = argparse.ArgumentParser()
+    command.add_parser(parser.add_subparsers(dest="command", required=True))
+    return parser.parse_args(["pour", *argv])
+
+
+def test_pour_json_reports_a_pour_into_the_glass(tmp_path, capsys):
+    out = tmp_path / "pour.html"
+    assert command.run(_pour_args("--json", "--out", str(out))) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert JSON_KEYS <= set(report)
+    assert report["lands_in_glass"] is True and report["within_limits"] is True
+    assert report["max_position_error_mm"] < 1 and report["max_rotation_error_deg"] < 1
+    assert report["max_joint_step_deg"] <= 5
+    assert report["policy"] == pytest.approx({"x": 37.0, "y": 43.0, "z": 40.0})
+    assert report["html_bytes"] == out.stat().st_size <= 1_500_000
+
+
+def test_a_failed_pour_writes_no_file(tmp_path, monkeypatch, trajectory):
+    def broken_page(*args):
+        raise RuntimeError("scene export failed")
+
+    monkeypatch.setattr("apbi_lite.robot.trajectory.plan_pour", lambda policy: trajectory)
+    monkeypatch.setattr("apbi_lite.robot.scene.pour_page", broken_page)
+    with pytest.raises(RuntimeError):
+        command.run(_pour_args("--out", str(tmp_path / "pour.html")))
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_pour_bad_input_names_the_field(tmp_path, monkeypatch, trajectory):
+    monkeypatch.setattr("apbi_lite.robot.trajectory.plan_pour", lambda policy: trajectory)
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    with pytest.raises(InputError) as caught:
+        command.run(_pour_args("--out", str(blocker / "pour.html")))
+    assert caught.value.field == "--out"
+    with pytest.raises(InputError) as caught:
+        command.run(_pour_args(str(tmp_path / "missing.json")))
+    assert "missing.json" in caught.value.field
+
+
+def test_the_main_cli_runs_pour(tmp_path, capsys):
+    from apbi_lite import cli
+
+    try:
+        cli.build_parser().parse_args(["pour", "--help"])
+    except SystemExit as stop:
+        capsys.readouterr()
+        if stop.code != 0:
+            pytest.skip("apbi_lite.cli has no pour subcommand yet (it calls robot.command.add_parser and run)")
+    assert cli.main(["pour", "--json", "--method", "closed-form", "--out", str(tmp_path / "p.html")]) == 0
+    assert json.loads(capsys.readouterr().out)["lands_in_glass"] is True
+
+
+def test_importing_the_package_and_building_the_pour_parser_loads_no_heavy_module():
+    code = (
+        "import argparse, sys, apbi_lite, apbi_lite.robot\n"
+        "from apbi_lite.robot.command import add_parser\n"
+        "add_parser(argparse.ArgumentParser().add_subparsers())\n"
+        "print(sorted(m for m in ('torch', 'pytorch_kinematics', 'meshcat') if m in sys.modules))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
+
+
+def test_no_meshcat_server_outlives_the_tests():
+    assert meshcat_servers_of_this_process() == []
+
+
+# --- the page in a real browser -------------------------------------------------------
+
+def _browser():
+    """Headless Chromium through playwright, or skip when there is none, except in CI."""
+    reason = None
+    if not (os.path.exists(CHROMIUM) or shutil.which("chromium")):
+        reason = f"chromium not found at {CHROMIUM}"
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        reason = "the playwright package is not installed"
+    if reason:
+        if os.environ.get("CI"):
+            pytest.fail(f"{reason}: the browser test must run in CI")
+        pytest.skip(f"{reason} (in CI, where env CI is set, this test fails instead)")
+    from playwright.sync_api import sync_playwright
+
+    return sync_playwright()
+
+
+def _pixels(png: bytes) -> np.ndarray:
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=float)
+
+
+def test_the_page_shows_the_arm_and_animates_offline_in_chromium(page):
+    with _browser() as p:
+        browser = p.chromium.launch(executable_path=shutil.which("chromium") or CHROMIUM, args=CHROMIUM_ARGS)
+        try:
+            tab = browser.new_page(viewport={"width": 640, "height": 480})
+            outside = []
+
+            def only_local(route):
+                if route.request.url.startswith(("file:", "data:")):
+                    route.continue_()
+                else:
+                    outside.append(route.request.url)
+                    route.abort()
+
+            tab.route("**/*", only_local)
+            tab.goto(page.as_uri())
+            tab.wait_for_function("() => window.viewer && viewer.animator.actions.length > 0")
+            tab.wait_for_timeout(1200)
+            early = _pixels(tab.screenshot())
+            tab.wait_for_timeout(2500)
+            later = _pixels(tab.screenshot())
+            tab.evaluate("() => { viewer.animator.pause(); }")
+            tab.wait_for_timeout(200)
+            with_arm = _pixels(tab.screenshot())
+            tab.evaluate("() => { viewer.scene_tree.find(['meshcat', 'pour', 'robot']).object.visible = false;"
+                         " viewer.set_dirty && viewer.set_dirty(); }")
+            tab.wait_for_timeout(300)
+            without_arm = _pixels(tab.screenshot())
+        finally:
+            browser.close()
+    assert outside == []  # nothing was fetched from outside the page
+    assert early.std() > 10  # the canvas is not blank
+    changed = lambda a, b: float(np.mean(np.abs(a - b).max(axis=2) > 30))  # noqa: E731
+    assert changed(early, later) > 0.005  # it animates
+    assert changed(with_arm, without_arm) > 0.02  # what is drawn is the arm
