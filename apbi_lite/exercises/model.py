@@ -1,0 +1,332 @@
+"""Checks for the exercises of notebooks 02 (belief, reward, backup) and 03 (APBI step by
+step). Each compares the student's answer with the package's own functions and, when it
+is wrong, names the mistake it matches (wrong mean, sd from the wrong sigma rule, forgot
+gamma, the mean instead of the sum, ...)."""
+
+from __future__ import annotations
+
+import math
+from typing import Callable, Mapping, Sequence
+
+import numpy as np
+
+from .. import gaussian
+from ..algorithm import SensorGaussians, apbi, combine, observer_values
+from ..readings import DEFAULT, SIGMA_DIVISORS
+from ..task import Task, paper_task, task_from_dict
+from .checking import Feedback, run_check
+
+#: Notebook 03, exercise 1: the shared sample set whose picks the student predicts (mm).
+PREDICTION_SAMPLES = (34.0, 37.0, 40.0, 43.0, 46.0)
+
+
+def _close(a, b, rtol: float = 1e-9) -> bool:
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return a.shape == b.shape and bool(np.allclose(a, b, rtol=rtol, atol=1e-300))
+
+
+def _evaluate(f: Callable, u: np.ndarray, *args) -> np.ndarray:
+    """``f(u, *args)`` on an array; if ``f`` only takes one number, call it per point."""
+    try:
+        out = np.asarray(f(u, *args), dtype=float)
+        if out.shape == u.shape:
+            return out
+    except TypeError:
+        pass
+    return np.array([float(f(x, *args)) for x in u])
+
+
+# ----------------------------------------------------------------- notebook 02, exercise 1
+BeliefAnswer = Callable[[np.ndarray, float, float, str], np.ndarray]
+
+
+def check_belief(answer: BeliefAnswer) -> Feedback:
+    """Check ``answer(u, lo, hi, rule)``: the Gaussian density of Definition 4 for the
+    sensor interval [lo, hi] (Definition 3) under the sigma rule ``rule`` (a name of
+    ``readings.SIGMA_DIVISORS``), evaluated at the points ``u``."""
+    cases = [(35.0, 44.0, "2-sigma"), (40.0, 44.0, "1-sigma"), (31.0, 47.0, "uniform-variance"),
+             (38.0, 45.0, "3-sigma"), (33.0, 40.0, "1.5-sigma")]
+
+    def compare() -> list[str]:
+        for lo, hi, rule in cases:
+            name = f"[{lo:g}, {hi:g}] with the {rule} rule"
+            mean, sd = (lo + hi) / 2, (hi - lo) / SIGMA_DIVISORS[rule]
+            u = np.linspace(mean - 12 * (hi - lo), mean + 12 * (hi - lo), 24001)
+            got = _evaluate(answer, u, lo, hi, rule)
+            if not np.all(np.isfinite(got)) or np.any(got < 0):
+                return [f"{name}: a density is finite and never negative, yours is not"]
+            expected = gaussian.pdf(u, mean, sd)
+            if _close(got, expected):
+                continue
+            problems = _diagnose_gaussian(u, got, lo, hi, rule, mean, sd)
+            return [f"{name}: {p}" for p in problems]
+        return []
+
+    return run_check("belief function", compare,
+                     "mean at the midpoint, sd = width / the rule's divisor, integrates to 1: Definition 4")
+
+
+def _diagnose_gaussian(u, f, lo, hi, rule, mean, sd) -> list[str]:
+    """Name what is off in a curve meant to be N(mean, sd^2): its mean, spread, normalisation."""
+    du = u[1] - u[0]
+    total = f.sum() * du
+    if total <= 0:
+        return ["your function is 0 everywhere"]
+    m = (u * f).sum() * du / total
+    s = math.sqrt(max(((u - m) ** 2 * f).sum() * du / total, 0.0))
+    width = hi - lo
+    problems = []
+    tol = 1e-3 * width
+    if abs(m - mean) > tol:
+        named = {lo: "at P_min: the mean is the midpoint (P_min + P_max) / 2",
+                 hi: "at P_max: the mean is the midpoint (P_min + P_max) / 2",
+                 width / 2: "at (P_max - P_min) / 2, half the width: the midpoint is (P_min + P_max) / 2",
+                 width: "at the width P_max - P_min: the mean is the midpoint (P_min + P_max) / 2"}
+        for where, message in named.items():
+            if abs(m - where) <= tol:
+                problems.append(f"your curve is centred {message} = {mean:g}")
+                break
+        else:
+            problems.append(f"your curve is centred at {m:.4g}, the midpoint is {mean:g}")
+    if abs(s / sd - 1) > 1e-3:
+        problems.append(_name_spread(s, sd, width, rule))
+    peak, want_peak = float(f.max()), 1 / (sd * math.sqrt(2 * math.pi))
+    if abs(total - 1) > 1e-3 and abs(peak / want_peak - 1) > 1e-3 and abs(peak * s * math.sqrt(2 * math.pi) - 1) > 1e-3:
+        # the factor in front is neither the right one nor the one that fits its own spread
+        fronts = [(1.0, "its peak is 1: the factor 1 / (sigma sqrt(2 pi)) in front is missing (Definition 4)"),
+                  (want_peak / sd, "the factor in front is 1 / (sigma^2 sqrt(2 pi)): it should be 1 / (sigma sqrt(2 pi))"),
+                  (1 / math.sqrt(2 * math.pi), "the factor in front is 1 / sqrt(2 pi): divide by sigma too"),
+                  (want_peak * math.sqrt(2 * math.pi) / (2 * math.pi), "the factor in front is 1 / (2 pi sigma): "
+                                                                       "it is 1 / (sigma sqrt(2 pi))")]
+        message = next((m for value, m in fronts if abs(peak / value - 1) < 1e-3),
+                       f"it integrates to {total:.4g} with its peak at {peak:.4g}: a density integrates to 1, "
+                       f"and this one peaks at 1 / (sigma sqrt(2 pi)) = {want_peak:.4g}")
+        problems.append(message)
+    if not problems:
+        problems.append("the mean, spread and total are right but the shape is not a Gaussian: "
+                        "exp(-(u - mu)^2 / (2 sigma^2)) / (sigma sqrt(2 pi))")
+    return problems
+
+
+def _name_spread(s: float, sd: float, width: float, rule: str) -> str:
+    """What the student's standard deviation ``s`` matches, for the expected ``sd``."""
+    want = f"the {rule} rule gives sd = width / {SIGMA_DIVISORS[rule]:.4g} = {sd:.4g}"
+    for other, divisor in SIGMA_DIVISORS.items():
+        if other != rule and abs(s / (width / divisor) - 1) < 1e-3:
+            return f"your sd is width / {divisor:.4g} = {s:.4g}, the {other} rule's; {want} (use the rule you are given)"
+    candidates = [
+        (sd * sd, "your sd is sigma^2: use sigma itself in the exponent, (u - mu)^2 / (2 sigma^2)"),
+        (math.sqrt(sd), "your sd is sqrt(sigma): the exponent's denominator is 2 sigma^2, with sigma = width / divisor"),
+        (sd / math.sqrt(2), "your sd is sigma / sqrt(2): the exponent is -(u - mu)^2 / (2 sigma^2), you left out the 2"),
+        (sd * math.sqrt(2), "your sd is sigma sqrt(2): the exponent is -(u - mu)^2 / (2 sigma^2), not / (4 sigma^2)"),
+        (width, "your sd is the whole width: divide the width by the rule's divisor"),
+        (width * SIGMA_DIVISORS[rule], "you multiplied the width by the divisor: sd = width / divisor"),
+        (sd / 2, "your sd is half the rule's: the divisor already covers the whole width, do not halve it again"),
+        (2 * sd, "your sd is twice the rule's: divide the whole width (P_max - P_min) by the divisor"),
+    ]
+    for value, message in candidates:
+        if abs(s / value - 1) < 1e-3:
+            return f"{message}; {want}"
+    return f"your curve's sd is {s:.4g}; {want}"
+
+
+# ----------------------------------------------------------------- notebook 02, exercise 2
+CalcValAnswer = Callable[..., float]
+
+
+def _calc_val_cases() -> list[tuple[str, float, Callable, float, np.ndarray, Callable, Callable]]:
+    """Cases on Table 1 (x's alpha from y's samples, y's from z's) with sample sets of
+    different sizes and two gammas, so that each named mistake gives a different number."""
+    g = SensorGaussians.of(paper_task())
+
+    def main(a):
+        return lambda v: gaussian.pdf(v, g.main_mean[a], g.main_sd[a])
+
+    def observer(a, o):
+        return lambda v: gaussian.pdf(v, g.obs_mean[o, a], g.obs_sd[o, a])
+
+    return [
+        ("x at u = 38 mm, y samples (41, 42.5, 44, 39), observer 1, gamma 0.95",
+         38.0, main(0), 0.95, np.array([41.0, 42.5, 44.0, 39.0]), main(1), observer(1, 0)),
+        ("x at u = 36 mm, y samples (43, 42, 40, 41.5, 42.5, 45), observer 3, gamma 0.5",
+         36.0, main(0), 0.5, np.array([43.0, 42.0, 40.0, 41.5, 42.5, 45.0]), main(1), observer(1, 2)),
+        ("y at u = 42 mm, z samples (39, 40, 41), observer 2, gamma 0.9",
+         42.0, main(1), 0.9, np.array([39.0, 40.0, 41.0]), main(2), observer(2, 1)),
+    ]
+
+
+#: Mistakes in Algorithms 3-4 worth naming: what the answer would be, and what to say.
+_CALC_VAL_MISTAKES: list[tuple[Callable, str]] = [
+    (lambda u, R, gamma, U, Rn, Zn: R(u) + np.sum(Rn(U) * Zn(U)),
+     "it matches R(u) + alpha': you forgot gamma (Algorithm 3, line 3: alpha = R + gamma x alpha')"),
+    (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * np.mean(Rn(U) * Zn(U)),
+     "it matches the mean over the next samples: Algorithm 4 adds every term, alpha' <- ... + alpha', "
+     "a sum (which is why it grows with n)"),
+    (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * np.max(Rn(U) * Zn(U)),
+     "it matches the largest term alone: Algorithm 4's 'max_u' is read here as accumulating every term "
+     "(alpha' <- ... + alpha' over all u), a sum"),
+    (lambda u, R, gamma, U, Rn, Zn: gamma * np.sum(Rn(U) * Zn(U)),
+     "it matches gamma x alpha' alone: add the current sample's reward R(u) (Algorithm 3, line 3)"),
+    (lambda u, R, gamma, U, Rn, Zn: R(u) * gamma * np.sum(Rn(U) * Zn(U)),
+     "it matches R(u) x gamma x alpha': alpha = R(u) + gamma alpha', a sum, not a product"),
+    (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * np.sum(Rn(U)) * np.sum(Zn(U)),
+     "it matches (sum of R') x (sum of Z'): the backup sums the products R(u') T Z(u') term by term"),
+    (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * np.sum(Rn(U)),
+     "it matches a backup of the rewards alone: each term is R(h-1, u') x T x Z(h-1, u'), weight it by Z"),
+    (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * np.sum(Zn(U)),
+     "it matches a backup of the observation function alone: each term is R(h-1, u') x T x Z(h-1, u')"),
+    *[(wrong, "it matches R_next and Z_next evaluated at the current sample u: the backup sums "
+              "R_next(u') Z_next(u') over the next horizon's samples u', and does not depend on u")
+      for wrong in (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * Rn(u) * Zn(u),
+                    lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * len(U) * Rn(u) * Zn(u))],
+]
+
+
+def check_calc_val(answer: CalcValAnswer) -> Feedback:
+    """Check ``answer(u, R, gamma, next_samples, R_next, Z_next)``: Algorithm 3's alpha(u)
+    = R(u) + gamma alpha', with Algorithm 4's alpha' = sum over the next horizon's
+    samples u' of R_next(u') T Z_next(u') and T = 1 (section 4.2)."""
+
+    def compare() -> list[str]:
+        for name, u, R, gamma, U, Rn, Zn in _calc_val_cases():
+            expected = R(u) + gamma * float(np.sum(Rn(U) * Zn(U)))
+            got = answer(u, R, gamma, U.copy(), Rn, Zn)
+            if np.ndim(got) != 0:
+                return [f"{name}: return one number, alpha(u); yours has shape {np.shape(got)}"]
+            if _close(got, expected):
+                continue
+            for mistake, message in _CALC_VAL_MISTAKES:
+                if _close(got, mistake(u, R, gamma, U, Rn, Zn)):
+                    return [f"{name}: {message}"]
+            return [f"{name}: expected alpha(u) = {expected:.6g}, got {float(got):.6g}"]
+        return []
+
+    return run_check("calcVal and its backup", compare,
+                     "alpha(u) = R(u) + gamma sum_u' R(u') Z(u'): the same backup for every current sample")
+
+
+# ----------------------------------------------------------------- notebook 03, exercise 1
+def check_pick_prediction(answer: Callable[[], Mapping[str, float] | Sequence[float]]) -> Feedback:
+    """Check ``answer()``: the sample APBI picks on each axis (a dict by axis, or x, y, z)
+    when every horizon gets the shared samples ``PREDICTION_SAMPLES`` (Table 1, default
+    reading). A wrong axis is explained by the rule it follows instead."""
+    task = paper_task()
+    u = np.array(PREDICTION_SAMPLES)
+    samples = [u] * len(task.axes)
+    g = SensorGaussians.of(task)
+    right = apbi(task, samples).policy
+    values = [combine(v) for v in observer_values(task, samples)]
+
+    def compare() -> list[str]:
+        got = answer()
+        picks = [got[a] for a in task.axes] if isinstance(got, Mapping) else list(got)
+        if len(picks) != len(task.axes):
+            return [f"give one sample per axis ({', '.join(task.axes)}), got {len(picks)}"]
+        problems = []
+        for a, (axis, pick) in enumerate(zip(task.axes, picks)):
+            if pick == right[a]:
+                continue
+            if pick not in PREDICTION_SAMPLES:
+                problems.append(f"{axis}: {pick:g} is not one of the samples "
+                                f"({', '.join(f'{v:g}' for v in PREDICTION_SAMPLES)}): APBI only ever picks a sample "
+                                "(Algorithm 2, line 7)")
+                continue
+            share = values[a][list(PREDICTION_SAMPLES).index(pick)] / values[a].max()
+            rules = [
+                (u[np.argmax(g.reward(a, u))], "the sample where the main sensor's reward R is largest: V also "
+                                               "weighs every observer's belief, V = sum_o b_o (R + gamma alpha'_o)"),
+                (u[np.argmax(g.belief(a, u).sum(axis=0))], "the sample where the observers' beliefs add up highest: "
+                                                           "V multiplies them by R + gamma alpha', the main sensor counts"),
+                (u[np.argmax(g.belief(a, u).max(axis=0))], "the peak of one observer's belief: V sums all observers "
+                                                           "(Definition 6), each times R + gamma alpha'"),
+            ]
+            why = next((message for value, message in rules if pick == value),
+                       "not the best sample: compute V = sum_o b_o (R + gamma alpha'_o) at each one")
+            problems.append(f"{axis}: {pick:g} is {why}; its V is {100 * share:.2g}% of the best sample's on {axis}")
+        return problems
+
+    return run_check("predict the pick", compare, "APBI picks these on Table 1")
+
+
+# ----------------------------------------------------------------- notebook 03, exercise 2
+AxisValueAnswer = Callable[[SensorGaussians, int, np.ndarray, "np.ndarray | None", float], np.ndarray]
+
+
+def _other_task() -> Task:
+    """Table 1 with other intervals on x and y, so that an answer fitted to Table 1 shows."""
+    d = paper_task().to_dict()
+    d["main"]["x"], d["main"]["y"] = [30.0, 38.0], [50.0, 56.0]
+    d["observers"][0]["x"], d["observers"][2]["y"] = [28.0, 34.0], [52.0, 60.0]
+    d["gamma"] = 0.6
+    return task_from_dict(d)
+
+
+def _axis_value_mistakes(g: SensorGaussians, a: int, u: np.ndarray, u_next, gamma: float) -> list[tuple[np.ndarray, str]]:
+    """What common slips in V_a(u) = sum_o b_o(u) (R(u) + gamma alpha'_o) would return."""
+    b, R = g.belief(a, u), g.reward(a, u)
+    if u_next is None:
+        terms = np.zeros((b.shape[0], 1))
+    else:
+        terms = g.reward(a + 1, u_next) * g.belief(a + 1, u_next)  # (observers, n_next)
+    alpha = terms.sum(axis=-1)[:, None]
+    own = (g.reward(a, u) * g.belief(a, u)).sum(axis=-1)[:, None]  # a backup from the current axis
+    return [
+        ((b * (R + alpha)).sum(axis=0), "you forgot gamma: V_o = b_o (R + gamma alpha'_o) (Algorithm 3)"),
+        ((b * (R + gamma * alpha)).max(axis=0),
+         "you took the best observer (the max reading of Algorithms 1-2): Definition 6 sums over observations"),
+        ((b * (R + gamma * terms.mean(axis=-1)[:, None])).sum(axis=0),
+         "your backup is the mean over the next samples: Algorithm 4 sums them"),
+        ((b * R + gamma * alpha).sum(axis=0),
+         "you added gamma alpha' outside the belief: Algorithm 2, line 4 multiplies b by the whole alpha, "
+         "V = b (R + gamma alpha')"),
+        ((b * R).sum(axis=0), "you left out the backup gamma alpha'_o (Algorithms 3-4)"),
+        ((b * (R + gamma * alpha.sum())).sum(axis=0),
+         "you used one alpha' summed over all observers: each observer o has its own, with Z_o on the next axis"),
+        ((b * (R + gamma * own)).sum(axis=0),
+         "your backup reads the current axis a: it sums over the next horizon's samples, axis a + 1"),
+        (b * (R + gamma * alpha), "you returned V per observer: sum them over the observers (Definition 6)"),
+    ]
+
+
+def check_axis_value(answer: AxisValueAnswer) -> Feedback:
+    """Check ``answer(g, a, u, u_next, gamma)``: V of axis a at its samples u, combined
+    over observers as Definition 6 sums them, with the backup from the next axis's
+    samples ``u_next`` (``None`` on the last axis), against
+    :func:`apbi_lite.algorithm.observer_values`."""
+    rng = np.random.default_rng(3)
+    paper, other = paper_task(), _other_task()
+    cases = []
+    for task, label in ((paper, "Table 1"), (other, "a changed task")):
+        samples = [np.sort(rng.uniform(25, 62, size=k)) for k in (7, 9, 8)]
+        for a in range(len(task.axes)):
+            cases.append((f"{label}, axis {task.axes[a]}", task, samples, a))
+
+    def compare() -> list[str]:
+        for name, task, samples, a in cases:
+            g = SensorGaussians.of(task, DEFAULT)
+            u = samples[a]
+            u_next = samples[a + 1] if a + 1 < len(samples) else None
+            expected = combine(observer_values(task, samples, DEFAULT, g)[a])
+            try:
+                got = answer(g, a, u.copy(), None if u_next is None else u_next.copy(), task.gamma)
+            except NotImplementedError:
+                raise
+            except Exception as exc:
+                if u_next is None:
+                    return [f"{name}: your code raised {type(exc).__name__} on the last axis, where u_next is None: "
+                            "the last horizon has nothing after it, so its alpha' is 0"]
+                raise
+            got = np.asarray(got, dtype=float)
+            if _close(got, expected):
+                continue
+            for wrong, message in _axis_value_mistakes(g, a, u, u_next, task.gamma):
+                if _close(got, wrong):
+                    return [f"{name}: {message}"]
+            if got.shape != expected.shape:
+                return [f"{name}: your V has shape {got.shape}, expected one value per sample, {expected.shape}"]
+            return [f"{name}: V differs from Algorithms 2-4 (largest relative gap "
+                    f"{np.max(np.abs(got - expected) / np.maximum(np.abs(expected), 1e-300)):.3g})"]
+        return []
+
+    return run_check("V for one axis", compare,
+                     "matches observer_values summed over observers, on Table 1 and on a changed task, every axis")

@@ -1,0 +1,169 @@
+"""The checks of notebooks 02-03's exercises: a right answer passes, an unfinished stub is
+"not done yet", and each common mistake is named for what it is."""
+
+import math
+
+import numpy as np
+import pytest
+
+from apbi_lite.exercises import model as ex
+from apbi_lite.readings import SIGMA_DIVISORS
+
+
+def stub(*args):
+    raise NotImplementedError
+
+
+def _gaussian(mean_of, sd_of, two=2.0, front=None):
+    """A belief answer built from how it computes the mean, the sd and the front factor."""
+    def belief(u, lo, hi, rule):
+        m, s = mean_of(lo, hi), sd_of(lo, hi, rule)
+        factor = 1 / (s * np.sqrt(2 * np.pi)) if front is None else front(s)
+        return factor * np.exp(-((u - m) ** 2) / (two * s * s))
+    return belief
+
+
+def midpoint(lo, hi):
+    return (lo + hi) / 2
+
+
+def rule_sd(lo, hi, rule):
+    return (hi - lo) / SIGMA_DIVISORS[rule]
+
+
+def test_belief_check_passes_the_right_answer_and_waits_for_a_stub():
+    good = ex.check_belief(_gaussian(midpoint, rule_sd))
+    assert good.passed and "correct" in str(good)
+    assert not ex.check_belief(stub).done
+
+
+def test_belief_check_takes_a_function_of_one_number_too():
+    def scalar(u, lo, hi, rule):
+        m, s = midpoint(lo, hi), rule_sd(lo, hi, rule)
+        return math.exp(-((u - m) ** 2) / (2 * s * s)) / (s * math.sqrt(2 * math.pi))
+    assert ex.check_belief(scalar).passed
+
+
+@pytest.mark.parametrize("answer, says", [
+    (_gaussian(lambda lo, hi: lo, rule_sd), "centred at P_min"),
+    (_gaussian(lambda lo, hi: hi, rule_sd), "centred at P_max"),
+    (_gaussian(lambda lo, hi: (hi - lo) / 2, rule_sd), "half the width"),
+    (_gaussian(lambda lo, hi: 41.0, rule_sd), "centred at 41"),
+    (_gaussian(midpoint, lambda lo, hi, rule: (hi - lo) / 4), "the 2-sigma rule's"),
+    (_gaussian(midpoint, lambda lo, hi, rule: (hi - lo) / 2), "the 1-sigma rule's"),
+    (_gaussian(midpoint, lambda lo, hi, rule: rule_sd(lo, hi, rule) ** 2), "sigma^2"),
+    (_gaussian(midpoint, lambda lo, hi, rule: hi - lo), "the whole width"),
+    (_gaussian(midpoint, rule_sd, two=1.0), "you left out the 2"),
+    (_gaussian(midpoint, rule_sd, front=lambda s: 1.0), "peak is 1"),
+    (_gaussian(midpoint, rule_sd, front=lambda s: 1 / (s * s * np.sqrt(2 * np.pi))), "1 / (sigma^2 sqrt(2 pi))"),
+    (_gaussian(midpoint, rule_sd, front=lambda s: 1 / np.sqrt(2 * np.pi)), "divide by sigma too"),
+    (lambda u, lo, hi, rule: -_gaussian(midpoint, rule_sd)(u, lo, hi, rule), "never negative"),
+    (lambda u, lo, hi, rule: np.zeros_like(u), "0 everywhere"),
+])
+def test_belief_check_names_the_mistake(answer, says):
+    feedback = ex.check_belief(answer)
+    assert feedback.done and not feedback.passed
+    assert says in str(feedback), str(feedback)
+
+
+def calc_val(u, R, gamma, next_samples, R_next, Z_next):
+    return R(u) + gamma * sum(R_next(v) * 1.0 * Z_next(v) for v in next_samples)
+
+
+def test_calc_val_check_passes_the_right_answer_and_waits_for_a_stub():
+    assert ex.check_calc_val(calc_val).passed
+    assert ex.check_calc_val(lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * np.sum(Rn(U) * Zn(U))).passed
+    assert not ex.check_calc_val(stub).done
+
+
+@pytest.mark.parametrize("answer, says", [
+    (lambda u, R, gamma, U, Rn, Zn: R(u) + np.sum(Rn(U) * Zn(U)), "forgot gamma"),
+    (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * np.mean(Rn(U) * Zn(U)), "the mean over the next samples"),
+    (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * np.max(Rn(U) * Zn(U)), "the largest term alone"),
+    (lambda u, R, gamma, U, Rn, Zn: gamma * np.sum(Rn(U) * Zn(U)), "add the current sample's reward"),
+    (lambda u, R, gamma, U, Rn, Zn: R(u) * gamma * np.sum(Rn(U) * Zn(U)), "not a product"),
+    (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * np.sum(Rn(U)) * np.sum(Zn(U)), "term by term"),
+    (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * np.sum(Rn(U)), "the rewards alone"),
+    (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * np.sum(Zn(U)), "the observation function alone"),
+    (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * Rn(u) * Zn(u), "does not depend on u"),
+    (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * len(U) * Rn(u) * Zn(u), "evaluated at the current sample u"),
+    (lambda u, R, gamma, U, Rn, Zn: np.array([1.0, 2.0]), "return one number"),
+    (lambda u, R, gamma, U, Rn, Zn: 0.25, "expected alpha(u)"),
+])
+def test_calc_val_check_names_the_mistake(answer, says):
+    feedback = ex.check_calc_val(answer)
+    assert feedback.done and not feedback.passed
+    assert says in str(feedback), str(feedback)
+
+
+def test_pick_prediction_check():
+    assert ex.check_pick_prediction(lambda: {"x": 37, "y": 43, "z": 40}).passed
+    assert ex.check_pick_prediction(lambda: (37.0, 43.0, 40.0)).passed
+    assert not ex.check_pick_prediction(stub).done
+    reward_only = str(ex.check_pick_prediction(lambda: {"x": 40, "y": 43, "z": 40}))
+    assert "x: 40 is the sample where the main sensor's reward R is largest" in reward_only and "z:" not in reward_only
+    beliefs_only = str(ex.check_pick_prediction(lambda: {"x": 37, "y": 43, "z": 43}))
+    assert "z: 43 is the sample where the observers' beliefs add up highest" in beliefs_only
+    assert "not one of the samples" in str(ex.check_pick_prediction(lambda: (38, 43, 40)))
+    assert "give one sample per axis" in str(ex.check_pick_prediction(lambda: (37, 43)))
+    other = str(ex.check_pick_prediction(lambda: (37, 34, 40)))
+    assert "y: 34 is not the best sample" in other and "% of the best" in other
+
+
+def axis_value(g, a, u, u_next, gamma):
+    b, R = g.belief(a, u), g.reward(a, u)
+    alpha = 0.0 if u_next is None else (g.reward(a + 1, u_next) * g.belief(a + 1, u_next)).sum(axis=1)[:, None]
+    return (b * (R + gamma * alpha)).sum(axis=0)
+
+
+def _variant(**how):
+    """An axis_value answer with one slip in it."""
+    def answer(g, a, u, u_next, gamma):
+        b, R = g.belief(a, u), g.reward(a, u)
+        if u_next is None:
+            terms = np.zeros((b.shape[0], 1))
+        elif how.get("current_axis"):
+            terms = g.reward(a, u) * g.belief(a, u)
+        else:
+            terms = g.reward(a + 1, u_next) * g.belief(a + 1, u_next)
+        alpha = (terms.mean(axis=1) if how.get("mean") else terms.sum(axis=1))[:, None]
+        if how.get("shared"):
+            alpha = alpha.sum()
+        gam = 1.0 if how.get("no_gamma") else gamma
+        v = b * R + gam * alpha if how.get("outside") else b * (R + gam * alpha)
+        if how.get("per_observer"):
+            return v
+        return v.max(axis=0) if how.get("max") else v.sum(axis=0)
+    return answer
+
+
+def test_axis_value_check_passes_the_right_answer_and_waits_for_a_stub():
+    assert ex.check_axis_value(axis_value).passed
+    assert ex.check_axis_value(_variant()).passed
+    assert not ex.check_axis_value(stub).done
+
+
+@pytest.mark.parametrize("how, says", [
+    ({"no_gamma": True}, "you forgot gamma"),
+    ({"max": True}, "the best observer"),
+    ({"mean": True}, "the mean over the next samples"),
+    ({"outside": True}, "outside the belief"),
+    ({"shared": True}, "one alpha' summed over all observers"),
+    ({"current_axis": True}, "reads the current axis"),
+    ({"per_observer": True}, "per observer"),
+])
+def test_axis_value_check_names_the_mistake(how, says):
+    feedback = ex.check_axis_value(_variant(**how))
+    assert feedback.done and not feedback.passed
+    assert says in str(feedback), str(feedback)
+
+
+def test_axis_value_check_explains_a_crash_on_the_last_axis_and_catches_a_left_out_backup():
+    def no_last_case(g, a, u, u_next, gamma):
+        alpha = (g.reward(a + 1, u_next) * g.belief(a + 1, u_next)).sum(axis=1)[:, None]
+        return (g.belief(a, u) * (g.reward(a, u) + gamma * alpha)).sum(axis=0)
+    assert "where u_next is None" in str(ex.check_axis_value(no_last_case))
+    reward_only = str(ex.check_axis_value(lambda g, a, u, u_next, gamma: (g.belief(a, u) * g.reward(a, u)).sum(axis=0)))
+    assert "left out the backup" in reward_only
+    hard_coded = str(ex.check_axis_value(lambda g, a, u, u_next, gamma: axis_value(g, a, u, u_next, 0.95)))
+    assert "a changed task" in hard_coded
