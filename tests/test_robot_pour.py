@@ -82,6 +82,15 @@ def test_an_unreachable_pour_pose_says_which_and_by_how_much():
     assert "flange at (" in message and "misses it by" in message
 
 
+def test_a_pour_no_track_can_follow_says_where_it_stops(monkeypatch):
+    monkeypatch.setattr("apbi_lite.robot.trajectory.MAX_JOINT_STEP", math.radians(0.01))
+    with pytest.raises(UnreachablePoseError) as caught:
+        plan_pour({"x": 40.0, "y": 40.0, "z": 40.0})
+    message = str(caught.value)
+    assert "tracks gets through" in message and "stops at waypoint" in message
+    assert "flange at (" in message and "joint step" in message
+
+
 @pytest.mark.parametrize("policy", [{"x": 1, "y": 2}, {"x": 1, "y": 2, "z": "high"}, {"x": 1, "y": 2, "z": math.inf}])
 def test_a_malformed_policy_is_an_input_error(policy):
     with pytest.raises(InputError) as caught:

@@ -64,7 +64,7 @@ class Layout:
     reach_back: float = 0.10  # how far back along the approach the hand starts and ends
     clearance: float = 0.02  # glass bottom above the target rim while carried
     linear_step: float = 0.015  # waypoint spacing along straight moves
-    tilt_step_deg: float = 3.0  # waypoint spacing while tilting
+    tilt_step_deg: float = 4.0  # waypoint spacing while tilting (the tilt is joint 7 alone)
     linear_speed: float = 0.2  # m/s
     tilt_speed_deg: float = 90.0  # deg/s
     grip_time: float = 0.5
@@ -273,34 +273,38 @@ def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: in
             f"{position * 1000:.1f} mm and {math.degrees(rotation):.1f} deg",
         )
 
-    q, position, rotation = _track(targets, starts, seed)
-    steps = np.max(np.abs(np.diff(q, axis=1)), axis=(1, 2))
-    ok = (position < POSITION_TOLERANCE).all(axis=1) & (rotation < ROTATION_TOLERANCE).all(axis=1)
-    smooth = ok & (steps <= MAX_JOINT_STEP)
-    if not smooth.any():
-        worst = int(np.argmin(np.where(ok, steps, np.inf))) if ok.any() else int(np.argmin(position.max(axis=1)))
-        index = int(np.argmax(position[worst] / POSITION_TOLERANCE + rotation[worst] / ROTATION_TOLERANCE))
-        problem = (f"the smoothest of {len(q)} tracks jumps {math.degrees(steps[worst]):.1f} deg between waypoints"
-                   if ok.any() else
-                   f"no track reaches every waypoint; the best misses waypoint {index} ({waypoints.phases[index]}, "
-                   f"{_describe(targets[index])}) by {position[worst, index] * 1000:.1f} mm and "
-                   f"{math.degrees(rotation[worst, index]):.1f} deg")
-        raise UnreachablePoseError("policy", f"lip ({policy['x']:g}, {policy['y']:g}, {policy['z']:g}) mm: {problem}")
-    best = int(np.argmin(np.where(smooth, steps, np.inf)))
-    glass = link_poses(q[best, pour_index])[GLASS_LINK]
+    tracks, reached = _track(targets, starts, seed)
+    complete = reached == len(targets)
+    if not complete.any():
+        furthest = int(np.argmax(reached))
+        index = int(reached[furthest])
+        position, rotation = pose_errors(tracks[furthest, index], targets[index])
+        step = math.degrees(np.max(np.abs(tracks[furthest, index] - tracks[furthest, index - 1])))
+        raise UnreachablePoseError(
+            "policy",
+            f"lip ({policy['x']:g}, {policy['y']:g}, {policy['z']:g}) mm: none of {len(tracks)} tracks gets through; "
+            f"the furthest stops at waypoint {index} ({waypoints.phases[index]}, {_describe(targets[index])}), "
+            f"missing it by {position * 1000:.1f} mm and {math.degrees(rotation):.1f} deg after a {step:.1f} deg joint step",
+        )
+    steps = np.max(np.abs(np.diff(tracks, axis=1)), axis=(1, 2))
+    q = tracks[int(np.argmin(np.where(complete, steps, np.inf)))]
+    position, rotation = pose_errors(q, targets)
+    glass = link_poses(q[pour_index])[GLASS_LINK]
     lip_reached = (glass @ np.append(layout.lip_offset(), 1.0))[:3]
     axis = glass[:3, 2]
     return PourTrajectory(
-        policy=policy, layout=layout, waypoints=waypoints, q=q[best], position_error=position[best],
-        rotation_error=rotation[best], lip=lip_reached, glass_axis=axis,
-        outcome=outcome(lip_reached, axis, np.array(layout.target), layout.rim_height), starts_tried=len(q),
+        policy=policy, layout=layout, waypoints=waypoints, q=q, position_error=position, rotation_error=rotation,
+        lip=lip_reached, glass_axis=axis, outcome=outcome(lip_reached, axis, np.array(layout.target), layout.rim_height),
+        starts_tried=len(tracks),
     )
 
 
-def _track(targets: np.ndarray, starts: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _track(targets: np.ndarray, starts: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
     """Track ``targets`` (n, 4, 4) from up to ``starts`` different solutions of the first
-    one, each waypoint warm-started from the previous: joint angles (k, n, 7) and the
-    position (m) and rotation (rad) errors (k, n) of the k tracks."""
+    one, each waypoint warm-started from the previous two (extrapolated). A track stops at the first waypoint
+    it misses (1 mm, 1 degree) or reaches only by a joint step over 5 degrees. Returns the
+    joint angles (k, n, 7) of the k tracks (NaN past where each stopped) and how many
+    waypoints (k,) each got through."""
     rng = np.random.default_rng(seed)
     guesses = rng.uniform(JOINT_LIMITS[:, 0], JOINT_LIMITS[:, 1], (4 * starts, 7))
     first, ok = inverse_kinematics(np.broadcast_to(targets[0], (len(guesses), 4, 4)), guesses, restarts=1, rounds=1,
@@ -308,11 +312,17 @@ def _track(targets: np.ndarray, starts: int, seed: int) -> tuple[np.ndarray, np.
     if not ok.any():
         first, ok = inverse_kinematics(targets[0][None], seed=seed)
     first = first[ok][:starts]
-    current = first
-    q = [current]
-    for target in targets[1:]:
-        current, _ = inverse_kinematics(np.broadcast_to(target, (len(current), 4, 4)), current, restarts=1, rounds=1)
-        q.append(current)
-    q = np.stack(q, axis=1)
-    position, rotation = pose_errors(q, targets[None])
-    return q, position, rotation
+    tracks = np.full((len(first), len(targets), 7), np.nan)
+    tracks[:, 0] = first
+    reached = np.ones(len(first), dtype=int)
+    for i, target in enumerate(targets[1:], start=1):
+        alive = np.flatnonzero(reached == i)
+        if alive.size == 0:
+            break
+        previous = tracks[alive, i - 1]
+        guess = previous if i == 1 else 2 * previous - tracks[alive, i - 2]  # carry on at the last step's pace
+        q, converged = inverse_kinematics(np.broadcast_to(target, (alive.size, 4, 4)), guess, restarts=1, rounds=1)
+        tracks[alive, i] = q
+        smooth = np.max(np.abs(q - previous), axis=1) <= MAX_JOINT_STEP
+        reached[alive[converged & smooth]] = i + 1
+    return tracks, reached
