@@ -43,7 +43,7 @@ def apbi_literal(task: Task, samples: Sequence[Sequence[float]], reading: Readin
     """
     H = len(task.axes)
     axis = {h: task.axes[H - h] for h in range(1, H + 1)}  # horizon h -> its axis
-    U = {h: list(samples[H - h]) for h in range(1, H + 1)}
+    U = {h: [float(u) for u in samples[H - h]] for h in range(1, H + 1)}
     O = range(len(task.observers))
     gamma = task.gamma
     R = {h: gaussian_function(task.main[axis[h]], reading.sigma_divisor) for h in U}
