@@ -1,4 +1,4 @@
-"""The ``apbi-lite`` command: ``solve``, ``study`` and ``pour``.
+"""The ``apbi-lite`` command: ``solve``, ``study`` and ``pour`` (in ``apbi_lite.robot.command``).
 
 Bad input of any kind ends with one line on stderr that names the field and the
 problem, exit status 2, and nothing on stdout.
@@ -108,6 +108,10 @@ def build_parser() -> argparse.ArgumentParser:
     out.add_argument("--csv", action="store_true", help="print CSV")
     p.add_argument("--plot", metavar="FILE.png", help="also write the convergence plot")
     p.set_defaults(run=_run_study)
+
+    from .robot import command as pour_command  # builds its parser without loading torch
+
+    pour_command.add_parser(sub)
     return parser
 
 
