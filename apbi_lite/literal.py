@@ -28,7 +28,10 @@ def gaussian_function(interval: tuple[float, float], divisor: float) -> Callable
 
 @dataclass
 class Trace:
-    """What the run did: per horizon and observation, alpha' and the V values."""
+    """What the run did, one row per call of PBViteration: h, the axis, o, the samples u,
+    alpha' (Algorithm 4), R(u), b(u), alpha(u) = R + gamma alpha' (Algorithm 3),
+    V(u) = b alpha (Algorithm 2), V combined over the observations so far, and V_hor[h]
+    after the call (lines 8-10; -1 until set)."""
 
     rows: list[dict] = field(default_factory=list)
 
@@ -39,7 +42,7 @@ def apbi_literal(task: Task, samples: Sequence[Sequence[float]], reading: Readin
 
     Returns the picked sample per axis and, per axis, the value V of every sample
     (combined over observations as the reading says). With ``trace`` given, each call
-    of PBViteration appends a row with h, the axis, o, alpha' and V.
+    of PBViteration appends a row (see :class:`Trace`).
     """
     H = len(task.axes)
     axis = {h: task.axes[H - h] for h in range(1, H + 1)}  # horizon h -> its axis
@@ -79,25 +82,28 @@ def apbi_literal(task: Task, samples: Sequence[Sequence[float]], reading: Readin
     V_total = {h: [0.0] * len(U[h]) for h in U}  # Definition 6's sum over o
 
     def PBViteration(h, U, o):  # Algorithm 2
-        alpha, V = {}, [0.0] * len(U[h])
+        alpha, V = [0.0] * len(U[h]), [0.0] * len(U[h])
         for i, u in enumerate(U[h]):  # line 2
             alpha[i] = calcVal(h, u, U, o)  # line 3
             V[i] = b(h, u, o) * alpha[i]  # line 4
-        if trace is not None:
-            trace.rows.append({"h": h, "axis": axis[h], "o": o, "alpha_next": back(h, U, o), "V": list(V)})
-        if reading.observations == "sum":  # Definition 6: add this observation's V, and
-            V_total[h] = [t + v for t, v in zip(V_total[h], V)]  # decide once all are in
-            if o != O[-1]:
-                return state_hor.get(h)
-            V = V_total[h]
+        if reading.observations == "sum":  # Definition 6 adds this observation's V ...
+            V_total[h] = [t + v for t, v in zip(V_total[h], V)]
         else:
             V_total[h] = [max(t, v) for t, v in zip(V_total[h], V)]
-        V_max = max(V)  # line 6
-        s_ = U[h][V.index(V_max)]  # line 7: the first sample reaching the max
-        if V_max > V_hor[h]:  # line 8
-            state_hor[h] = s_  # line 9
-            V_hor[h] = V_max  # line 10
-        return state_hor[h]  # line 12
+        if reading.observations == "max" or o == O[-1]:  # ... and decides once all are in
+            V_ = V if reading.observations == "max" else V_total[h]
+            V_max = max(V_)  # line 6
+            s_ = U[h][V_.index(V_max)]  # line 7: the first sample reaching the max
+            if V_max > V_hor[h]:  # line 8
+                state_hor[h] = s_  # line 9
+                V_hor[h] = V_max  # line 10
+        if trace is not None:
+            trace.rows.append({
+                "h": h, "axis": axis[h], "o": o, "u": list(U[h]), "alpha_next": back(h, U, o),
+                "R": [R_hor(h, u) for u in U[h]], "b": [b(h, u, o) for u in U[h]], "alpha": alpha, "V": V,
+                "V_combined": list(V_total[h]), "V_hor": V_hor[h],
+            })
+        return state_hor.get(h)  # line 12
 
     for o in O:  # Algorithm 1, line 3
         h = H  # each observation runs every horizon again

@@ -275,51 +275,30 @@ def backup_table(task: Task, rows: Sequence[BackupRow], axis: str = "x", reading
     return "\n".join(lines)
 
 
-def trace_table(task: Task, samples: Sequence[Sequence[float]], trace: Trace, reading: Reading = DEFAULT,
-                digits: int = 4) -> str:
+def trace_table(task: Task, trace: Trace, reading: Reading = DEFAULT, digits: int = 4) -> str:
     """What :func:`apbi_lite.literal.apbi_literal` did, call by call of PBViteration, in the
     order of Algorithm 1 (observation outside, horizon inside): alpha' (Algorithm 4),
     alpha = R + gamma alpha' (Algorithm 3), b and V = b alpha (Algorithm 2) for every sample,
-    and V_hor[h] after the call (lines 8-10).
-
-    The trace holds alpha' and V; R, b and alpha are recomputed from the task, and V_hor
-    is replayed: under Definition 6's sum it stays -1 until the last observation has been
-    added, under the max reading it is the best V so far."""
-    g = SensorGaussians.of(task, reading)
-    H, last_o = len(task.axes), len(task.observers) - 1
-    running: dict[int, np.ndarray] = {}
-    v_hor = {h: -1.0 for h in range(1, H + 1)}
+    and V_hor[h] after the call (lines 8-10)."""
     width = digits + 8
 
     def number(x: float) -> str:
         # near the subnormal range (below 2.2e-308) the last digits are platform noise: say so instead
         return f"{x:>{width}.{digits - 1}e}" if x == 0 or abs(x) >= 1e-300 else f"{'<1e-300':>{width}}"
 
+    label = "sum_o V" if reading.observations == "sum" else "max_o V"
     lines = []
     for row in trace.rows:
         h, o, axis = row["h"], row["o"], row["axis"]
         a = task.axes.index(axis)
-        u = np.asarray(samples[a], dtype=float)
-        v = np.asarray(row["V"])
-        reward, belief = g.reward(a, u), g.belief(a, u)[o]
-        alpha = reward + task.gamma * row["alpha_next"]
-        if reading.observations == "sum":
-            running[h] = running.get(h, 0.0) + v
-            if o == last_o:
-                v_hor[h] = max(v_hor[h], float(running[h].max()))
-        else:
-            running[h] = np.maximum(running.get(h, v), v)
-            v_hor[h] = max(v_hor[h], float(v.max()))
-        label = "sum_o V" if reading.observations == "sum" else "max_o V"
         nxt = f"from h={h - 1} ({task.axes[a + 1]})" if h > 1 else "(last horizon: nothing after it)"
         lines.append(f"h={h} ({axis}), observation o={o + 1}: alpha' = {row['alpha_next']:.{digits - 1}e} {nxt}")
-        for name, values in (("u (mm)", u), ("R(u)", reward), ("alpha(u)", alpha), (f"b_{o + 1}(u)", belief),
-                             ("V(u)", v), (label + " so far", running[h])):
-            if name == "u (mm)":
-                lines.append(f"  {name:<16}" + "".join(f"{x:>{width}g}" for x in values))
-            else:
-                lines.append(f"  {name:<16}" + "".join(number(x) for x in values))
-        lines.append(f"  V_hor[{h}] = {v_hor[h]:.{digits - 1}e}" if v_hor[h] >= 0 else f"  V_hor[{h}] = -1 (not set yet)")
+        lines.append(f"  {'u (mm)':<16}" + "".join(f"{x:>{width}g}" for x in row["u"]))
+        for name, key in (("R(u)", "R"), ("alpha(u)", "alpha"), (f"b_{o + 1}(u)", "b"), ("V(u)", "V"),
+                          (label + " so far", "V_combined")):
+            lines.append(f"  {name:<16}" + "".join(number(x) for x in row[key]))
+        v_hor = row["V_hor"]
+        lines.append(f"  V_hor[{h}] = {v_hor:.{digits - 1}e}" if v_hor >= 0 else f"  V_hor[{h}] = -1 (not set yet)")
     return "\n".join(lines)
 
 

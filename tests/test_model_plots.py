@@ -147,7 +147,7 @@ def test_trace_table_shows_every_call_and_replays_v_hor():
     samples = uniform_samples(TASK, 6, 58)
     trace = Trace()
     policy, values = apbi_literal(TASK, samples, trace=trace)
-    text = mp.trace_table(TASK, samples, trace)
+    text = mp.trace_table(TASK, trace)
     blocks = re.findall(r"^h=(\d) \((\w)\), observation o=(\d)", text, flags=re.M)
     assert blocks == [(str(h), ax, str(o)) for o in (1, 2, 3) for h, ax in ((3, "x"), (2, "y"), (1, "z"))]
     v_hor = _v_hor_lines(text)
@@ -166,7 +166,7 @@ def test_trace_table_under_the_max_reading_sets_v_hor_at_once():
     samples = uniform_samples(TASK, 6, 58, reading)
     trace = Trace()
     apbi_literal(TASK, samples, reading, trace=trace)
-    text = mp.trace_table(TASK, samples, trace, reading)
+    text = mp.trace_table(TASK, trace, reading)
     assert "-1" not in [v for _, v in _v_hor_lines(text)] and "max_o V so far" in text
 
 
@@ -174,7 +174,7 @@ def test_trace_table_does_not_print_subnormal_digits():
     samples = [np.array([40.0, 132.0])] * 3  # observer 3 on x gives 132 mm about 4e-315
     trace = Trace()
     apbi_literal(TASK, samples, trace=trace)
-    text = mp.trace_table(TASK, samples, trace)
+    text = mp.trace_table(TASK, trace)
     assert "<1e-300" in text and not re.search(r"\.\d+e-3\d\d", text)
 
 
