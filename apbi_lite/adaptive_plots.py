@@ -1,0 +1,178 @@
+"""Figures for notebook 06, adaptive sampling (matplotlib, imported only when drawn).
+
+Every figure plots the continuous-limit value function that all methods maximise
+(:mod:`apbi_lite.adaptive`), in mm, and keeps to about 10 x 4 inches.
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+
+from .adaptive import SCHEMES, Run, axis_problems, run, uniform_limit_picks, within_every_axis
+from .readings import DEFAULT, Reading
+from .study_engine import Study
+from .task import Task
+
+#: One colour per method, the same in every figure.
+COLOURS = {"uniform": "0.45", "belief": "C0", "refine": "C1", "cem": "C2"}
+
+
+def _curve(task: Task, axis: int, lo: float, hi: float, reading: Reading, points: int = 2001):
+    """(u, V/max V) of one axis's limit objective on [lo, hi]."""
+    problem = axis_problems(task, reading)[axis]
+    u = np.linspace(max(lo, problem.lo), min(hi, problem.hi), points)
+    log_v = problem.objective.log_value(u)
+    return u, np.exp(log_v - log_v.max())
+
+
+def objective_figure(task: Task, reading: Reading = DEFAULT, half_width: float = 12.0, title: str = "Table 1"):
+    """Per axis, the value every method maximises near its optimum, scaled to a peak of
+    1, with the optimum and the +-1 mm band a pick must land in."""
+    import matplotlib.pyplot as plt
+
+    problems = axis_problems(task, reading)
+    fig, axes = plt.subplots(1, len(problems), figsize=(10, 3.2), constrained_layout=True, sharey=True)
+    for a, (ax, problem) in enumerate(zip(np.atleast_1d(axes), problems)):
+        opt = problem.objective.mode()
+        u, v = _curve(task, a, opt - half_width, opt + half_width, reading)
+        ax.plot(u, v, "k-", lw=1.5)
+        ax.axvspan(opt - 1, opt + 1, color="C3", alpha=0.15, label="within 1 mm")
+        ax.axvline(opt, color="C3", lw=1, label=f"optimum {opt:.2f} mm")
+        ax.set(xlabel=f"{task.axes[a]} (mm)", title=f"{task.axes[a]}: optimum {opt:.2f} mm")
+        ax.legend(fontsize="small", loc="upper left")
+    np.atleast_1d(axes)[0].set_ylabel("V / max V")
+    fig.suptitle(f"The value every method maximises (continuous limit), {title}")
+    return fig
+
+
+def uniform_waste_figure(task: Task, n: int = 54, seed: int = 0, seeds: int = 1000, n_max: int = 400,
+                         reading: Reading = DEFAULT):
+    """Why uniform sampling wastes samples. Left: one seed's n samples on x over the whole
+    interval, against the value. Right: the share of seeds with a pick within 1 mm on
+    every axis as n grows, against the chance that one axis gets a sample within 1 mm."""
+    import matplotlib.pyplot as plt
+
+    problem = axis_problems(task, reading)[0]
+    opt = problem.objective.mode()
+    picks = uniform_limit_picks(task, n_max, seeds, reading)
+    from .sampling import uniform_samples
+
+    samples = uniform_samples(task, n, seed, reading)[0]
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True)
+    u, v = _curve(task, 0, problem.lo, problem.hi, reading, 6001)
+    left.plot(u, v, "k-", lw=1.2, label="V / max V")
+    near = np.abs(samples - opt) <= 1
+    left.plot(samples[~near], np.zeros((~near).sum()) - 0.04, "|", color=COLOURS["uniform"], ms=12,
+              label=f"{(~near).sum()} samples farther than 1 mm")
+    left.plot(samples[near], np.zeros(near.sum()) - 0.04, "|", color="C3", ms=12, mew=2,
+              label=f"{near.sum()} within 1 mm")
+    left.axvspan(opt - 1, opt + 1, color="C3", alpha=0.15)
+    left.set(xlabel=f"{task.axes[0]} (mm)", ylabel="V / max V", ylim=(-0.1, 1.1),
+             title=f"{n} uniform samples, seed {seed}: where they land on {task.axes[0]}")
+    left.legend(fontsize="small", loc="upper right")
+
+    counts = np.arange(1, n_max + 1)
+    width = problem.hi - problem.lo
+    shares = within_every_axis(picks - np.array([p.objective.mode() for p in axis_problems(task, reading)]))
+    right.plot(counts, 100 * (1 - (1 - 2.0 / width) ** counts), "--", color=COLOURS["uniform"],
+               label="one axis: 1 - (1 - 2/150)^n")
+    right.plot(counts, 100 * shares, "-", color="k", label=f"every axis, {seeds} seeds")
+    right.axhline(95, color="C3", lw=0.8, ls=":")
+    for mark in (54, 300):
+        if mark <= n_max:
+            right.axvline(mark, color="0.7", lw=0.8)
+            right.annotate(f"n = {mark}: {100 * shares[mark - 1]:.0f}%", (mark, 100 * shares[mark - 1]),
+                           textcoords="offset points", xytext=(5, -12), fontsize="small")
+    right.set(xlabel="uniform samples n per axis", ylabel="share of seeds (%)", ylim=(0, 102),
+              title="Pick within 1 mm of the optimum")
+    right.legend(fontsize="small", loc="lower right")
+    return fig
+
+
+def rounds_figure(task: Task, axis: int = 1, seed: int = 0, budget: int = 30, reading: Reading = DEFAULT,
+                  zoom: float = 6.0, schemes=SCHEMES):
+    """Each scheme over its rounds on one axis and one seed: every evaluated point at its
+    round (top: the whole interval; bottom: +-``zoom`` mm around the optimum), over the
+    value (grey), with the pick (star) and the optimum (red line)."""
+    import matplotlib.pyplot as plt
+
+    runs = {s: run(task, s, budget, [seed], reading) for s in schemes}
+    problem = axis_problems(task, reading)[axis]
+    fig, grid = plt.subplots(2, len(schemes), figsize=(10, 5.6), constrained_layout=True, squeeze=False)
+    for col, (name, result) in enumerate(runs.items()):
+        trace = result.traces[axis]
+        opt, pick, rounds = result.optimum[axis], trace.best()[0], trace.rounds
+        for row, (lo, hi) in enumerate([(problem.lo, problem.hi), (opt - zoom, opt + zoom)]):
+            ax = grid[row, col]
+            u, v = _curve(task, axis, lo, hi, reading)
+            ax.fill_between(u, -0.5, -0.5 + v * (rounds.max() + 1), color="0.85", lw=0)
+            ax.scatter(trace.points[0], rounds, c=rounds, cmap="viridis", s=18, zorder=3,
+                       vmin=0, vmax=max(1, rounds.max()))
+            ax.plot([pick], [rounds[trace.best_index()[0]]], "*", color="C3", ms=14, mec="k", zorder=4)
+            ax.axvline(opt, color="C3", lw=1)
+            ax.set(xlim=(lo, hi), ylim=(-0.6, rounds.max() + 0.6), xlabel=f"{task.axes[axis]} (mm)")
+            if col == 0:
+                ax.set_ylabel("round")
+            if row == 0:
+                ax.set_title(f"{name}: pick {pick:.2f} mm (optimum {opt:.2f})", fontsize="medium")
+    fig.suptitle(f"{budget} evaluations on {task.axes[axis]}, seed {seed}: top, the whole interval; "
+                 f"bottom, +-{zoom:g} mm (grey: the value)")
+    return fig
+
+
+def budget_figure(studies: Mapping[str, Study], title: str = "Table 1", mark: int = 30):
+    """Error against budget for uniform sampling and every scheme: the median distance
+    to the optimum with a 5-95% band over seeds, and the share of seeds within 1 mm on
+    every axis."""
+    import matplotlib.pyplot as plt
+
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    for name, study in studies.items():
+        n = np.array([r.samples for r in study.rows])
+        dist = np.array([r.distance for r in study.rows])
+        colour = COLOURS.get(name, None)
+        floor = 1e-3  # a log axis cannot show 0 mm
+        left.fill_between(n, np.maximum(np.percentile(dist, 5, axis=1), floor),
+                          np.maximum(np.percentile(dist, 95, axis=1), floor), color=colour, alpha=0.15, lw=0)
+        left.plot(n, np.maximum(np.median(dist, axis=1), floor), "o-", color=colour, ms=3, label=name)
+        right.plot(n, [100 * r.within(1.0) for r in study.rows], "o-", color=colour, ms=3, label=name)
+    left.axhline(1.0, color="C3", lw=0.8, ls=":")
+    left.set(xscale="log", yscale="log", xlabel="evaluations per axis", ylabel="distance to the optimum (mm)",
+             title=f"Error, median and 5-95% of seeds ({title})")
+    right.axhline(95, color="C3", lw=0.8, ls=":")
+    right.set(xscale="log", ylim=(0, 102), xlabel="evaluations per axis", ylabel="share of seeds (%)",
+              title="Every axis within 1 mm")
+    for ax in (left, right):
+        ax.axvline(mark, color="0.6", lw=0.8, ls="--")
+        ax.legend(fontsize="small")
+    seeds = len(next(iter(studies.values())).seeds)
+    fig.suptitle(f"{seeds} seeds; every method scored on the same (continuous-limit) value")
+    return fig
+
+
+def two_peak_figure(task: Task, budget: int = 30, seeds: int = 1000, axis: int = 0, reading: Reading = DEFAULT,
+                    window: tuple[float, float] | None = None, schemes=SCHEMES):
+    """Left: a two-peak axis's value. Right: where each scheme's picks land over seeds."""
+    import matplotlib.pyplot as plt
+
+    runs: dict[str, Run] = {s: run(task, s, budget, seeds, reading) for s in schemes}
+    opt = next(iter(runs.values())).optimum[axis]
+    lo, hi = window or (opt - 35, opt + 15)
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True, sharex=True)
+    u, v = _curve(task, axis, lo, hi, reading)
+    left.plot(u, v, "k-")
+    left.axvline(opt, color="C3", lw=1, label=f"optimum {opt:.2f} mm")
+    left.set(xlabel=f"{task.axes[axis]} (mm)", ylabel="V / max V", title=f"The value on {task.axes[axis]}: two peaks")
+    left.legend(fontsize="small")
+    bins = np.linspace(lo, hi, 101)
+    for name, result in runs.items():
+        hit = 100 * np.mean(np.abs(result.errors[:, axis]) <= 1)
+        right.hist(np.clip(result.picks[:, axis], lo, hi), bins=bins, histtype="step", lw=1.6,
+                   color=COLOURS.get(name), label=f"{name}: {hit:.0f}% within 1 mm")
+    right.axvline(opt, color="C3", lw=1)
+    right.set(xlabel=f"{task.axes[axis]} pick (mm)", ylabel="seeds", yscale="log",
+              title=f"Picks of {seeds} seeds, {budget} evaluations")
+    right.legend(fontsize="small", loc="upper left")
+    return fig

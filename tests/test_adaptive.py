@@ -1,0 +1,249 @@
+"""Adaptive point selection (issue 5): budgets counted exactly, picks inside the range,
+determinism per seed, the shared objective, and the two-peak task that separates the
+schemes that assume one peak from the one that does not."""
+
+import numpy as np
+import pytest
+
+from apbi_lite import adaptive as A
+from apbi_lite import exercises
+from apbi_lite.errors import InputError
+from apbi_lite.readings import DEFAULT, Reading
+from apbi_lite.references import axis_objectives, closed_form
+from apbi_lite.sampling import sample_bounds, uniform_samples
+from apbi_lite.task import paper_task, task_from_dict
+
+#: Sensors on y beyond the shared sampling interval [0, 150] (Definition 1): the peak is
+#: outside what may be sampled, so every scheme must push against the edge.
+BEYOND = task_from_dict({
+    "range": {"x": [0, 150], "y": [0, 300], "z": [0, 150]},
+    "main": {"x": [35, 44], "y": [250, 260], "z": [36, 42]},
+    "observers": [{"x": [33, 40], "y": [251, 253], "z": [33, 40]}, {"x": [31, 47], "y": [270, 290], "z": [38, 45]}],
+})
+TASKS = {**{name: make() for name, make in A.TASKS.items()}, "beyond": BEYOND}
+
+READINGS = [DEFAULT, Reading(observations="max", backup="mean", sample_sets="per-axis", rounding="none"),
+            Reading(sigma="1-sigma", backup="max")]
+
+
+@pytest.mark.parametrize("scheme", A.SCHEMES)
+@pytest.mark.parametrize("budget", [1, 2, 3, 4, 5, 6, 7, 11, 29, 30, 31, 57])
+def test_budget_is_spent_exactly_counted_by_the_objective(scheme, budget):
+    problems = A.axis_problems(paper_task())
+    uniforms = A.seed_uniforms([0, 1, 2], len(problems), budget)
+    for a, problem in enumerate(problems):
+        trace = A.SCHEME_INFO[scheme].search(problem, budget, uniforms[:, a])
+        assert problem.objective.count == budget  # evaluations per seed
+        assert problem.objective.total == 3 * budget  # points evaluated over the three seeds
+        assert trace.points.shape == trace.log_values.shape == (3, budget)
+        assert trace.rounds.shape == (budget,) and trace.rounds[0] == 0
+    result = A.run(paper_task(), scheme, budget, 4)
+    assert result.evaluations == [budget] * 3
+
+
+def test_counted_objective_counts_points_per_search_and_in_all():
+    objective = A.axis_problems(paper_task())[0].objective
+    objective(np.zeros((4, 7)))
+    objective(np.zeros(3))
+    assert (objective.count, objective.total) == (10, 31)
+    objective.log_value(np.zeros(100))  # drawing the curve is not an evaluation
+    assert objective.count == 10
+
+
+def test_round_sizes_always_sum_to_the_budget():
+    for budget in range(1, 200):
+        for first in (1, budget // 3, budget // 2, budget):
+            sizes = A.round_sizes(budget, first, 5)
+            assert sum(sizes) == budget and min(sizes) >= 1
+
+
+@pytest.mark.parametrize("scheme", A.SCHEMES)
+def test_same_seed_same_points_whatever_else_runs(scheme):
+    alone = A.run(paper_task(), scheme, 30, [7])
+    again = A.run(paper_task(), scheme, 30, [7])
+    among = A.run(paper_task(), scheme, 30, [3, 11, 7, 0])
+    for a in range(3):
+        np.testing.assert_array_equal(alone.traces[a].points, again.traces[a].points)
+        np.testing.assert_array_equal(alone.traces[a].points[0], among.traces[a].points[2])
+    other = A.run(paper_task(), scheme, 30, [8])
+    assert not np.array_equal(alone.picks, other.picks)
+
+
+@pytest.mark.parametrize("reading", READINGS, ids=["default", "max-mean-per-axis", "1sigma-max"])
+@pytest.mark.parametrize("task_name", list(TASKS))
+@pytest.mark.parametrize("scheme", A.SCHEMES)
+def test_every_point_and_pick_is_inside_the_sampling_interval(scheme, task_name, reading):
+    task = TASKS[task_name]
+    bounds = sample_bounds(task, reading)
+    for budget in (1, 9, 30):
+        result = A.run(task, scheme, budget, 40, reading)
+        for a, trace in enumerate(result.traces):
+            assert np.all(np.isfinite(trace.points)) and np.all(np.isfinite(trace.log_values))
+            assert np.all((trace.points >= bounds[a, 0]) & (trace.points <= bounds[a, 1]))
+        assert np.all((result.picks >= bounds[:, 0]) & (result.picks <= bounds[:, 1]))
+
+
+def test_truncated_normal_stays_inside_even_for_a_peak_far_outside():
+    u = np.linspace(0, 1, 101)
+    for mean, sd in [(-500.0, 1.0), (900.0, 0.1), (75.0, 1e-6), (0.0, 3.0), (150.0, 3.0)]:
+        x = A.truncated_normal(u, mean, sd, 0.0, 150.0)
+        assert np.all(np.isfinite(x)) and np.all((x >= 0) & (x <= 150))
+    x = A.truncated_normal(np.random.default_rng(0).random(200_000), 2.0, 3.0, 0.0, 150.0)
+    from scipy.stats import truncnorm
+    assert x.mean() == pytest.approx(truncnorm.mean(-2 / 3, 148 / 3, loc=2, scale=3), abs=0.02)
+
+
+@pytest.mark.parametrize("reading", READINGS, ids=["default", "max-mean-per-axis", "1sigma-max"])
+def test_every_method_maximises_the_closed_forms_objective(reading):
+    """The counted objective is log V of references.axis_objectives(density=None), and its
+    mode is the closed form's optimum."""
+    task = paper_task()
+    mixtures = axis_objectives(task, reading, density=None)
+    u = np.linspace(20, 60, 401)
+    for problem, mix in zip(A.axis_problems(task, reading), mixtures):
+        expected = np.max([m(u) for m in mix], axis=0)
+        np.testing.assert_allclose(problem.objective.value(u), expected, rtol=1e-10, atol=1e-300)
+    np.testing.assert_allclose([p.objective.mode() for p in A.axis_problems(task, reading)],
+                               closed_form(task, reading), atol=1e-9)
+
+
+def test_log_values_still_rank_where_the_value_underflows():
+    objective = A.axis_problems(A.edge_task())[0].objective
+    far = np.array([100.0, 140.0])
+    assert np.all(objective.value(far) == 0.0)
+    log_v = objective.log_value(far)
+    assert np.all(np.isfinite(log_v)) and log_v[0] > log_v[1]
+
+
+@pytest.mark.parametrize("scheme", A.SCHEMES)
+def test_solve_adaptive_returns_the_best_evaluated_point(scheme):
+    solution = A.solve_adaptive(paper_task(), scheme, 25, 3)
+    assert solution.method == "adaptive" and solution.n_samples == 25 and solution.seed == 3
+    problems = A.axis_problems(paper_task())
+    for axis, problem in zip(paper_task().axes, problems):
+        samples, values = solution.samples[axis], solution.values[axis]
+        assert samples.shape == values.shape == (25,)
+        np.testing.assert_allclose(values, problem.objective.value(samples), rtol=1e-12)
+        assert solution.policy[axis] == samples[np.argmax(values)]
+    assert solution.to_dict()["method"] == "adaptive"
+    np.testing.assert_array_equal(solution.as_array(), A.run(paper_task(), scheme, 25, [3]).picks[0])
+
+
+def test_study_adaptive_rows_are_the_runs_with_the_uniform_statistics():
+    study = A.study_adaptive(paper_task(), budgets=[30, 10], seeds=50, scheme="refine")
+    assert [r.samples for r in study.rows] == [10, 30]
+    np.testing.assert_allclose(study.optimum, closed_form(paper_task()))
+    for row in study.rows:
+        np.testing.assert_array_equal(row.picks, A.run(paper_task(), "refine", row.samples, 50).picks)
+        assert row.drift_mm == 0.0
+        assert row.within(1.0) == pytest.approx(A.within_every_axis(row.errors))
+    record = study.records()[1]
+    assert set(record) >= {"samples", "median_error_mm", "p95_error_mm", "within_1mm", "within_2mm"}
+
+
+def test_uniform_baseline_is_the_best_of_the_papers_samples_on_the_same_objective():
+    task = paper_task()
+    picks = A.uniform_limit_picks(task, 60, [0, 4, 9])
+    problems = A.axis_problems(task)
+    for i, seed in enumerate([0, 4, 9]):
+        samples = uniform_samples(task, 60, seed)
+        for n in (1, 2, 20, 54, 60):
+            for a, problem in enumerate(problems):
+                u = samples[a][:n]
+                assert picks[i, n - 1, a] == u[np.argmax(problem.objective.log_value(u))]
+
+
+def test_two_peak_task_the_one_peak_schemes_fail_and_the_belief_does_not():
+    """On x the broad pair's peak (35 mm) is lower than the narrow observer's (61 mm)
+    but wider: refinement and the cross-entropy method settle on it, sampling from the
+    belief, which seeds every observer's peak, does not."""
+    task = A.two_peak_task()
+    optimum = closed_form(task)
+    assert optimum[0] == pytest.approx(61.0, abs=0.01)
+    objective = A.axis_problems(task)[0].objective
+    assert 0.5 < objective.value(35.0) / objective.value(61.0) < 0.75  # two peaks of different heights
+    shares = {}
+    for scheme in A.SCHEMES:
+        result = A.run(task, scheme, 30, 400)
+        shares[scheme] = float(np.mean(np.abs(result.errors[:, 0]) <= 1.0))
+        on_lower_peak = float(np.mean(np.abs(result.picks[:, 0] - 35.0) <= 3.0))
+        if A.SCHEME_INFO[scheme].peaks == "one":
+            assert shares[scheme] < 0.5 and on_lower_peak > 0.5, scheme
+    assert shares["belief"] >= 0.97
+
+
+def test_the_issues_figure_budget_30_within_1_mm_in_95_percent_of_1000_seeds():
+    for name in ("paper", "two-peak", "edge"):
+        result = A.run(A.TASKS[name](), A.DEFAULT_SCHEME, A.DEFAULT_BUDGET, 1000)
+        assert A.within_every_axis(result.errors, 1.0) >= 0.95, name
+
+
+def test_belief_sampling_fails_when_the_peak_is_outside_the_belief():
+    """The apart task: on z the value's peak lies between the observers and the main
+    sensor, where the observers' belief has almost no mass; refinement finds it."""
+    task = A.apart_task()
+    belief = A.run(task, "belief", 30, 200)
+    refine = A.run(task, "refine", 30, 200)
+    assert np.mean(np.abs(belief.errors[:, 2]) <= 1) < 0.05
+    assert np.mean(np.abs(refine.errors[:, 2]) <= 1) > 0.95
+
+
+def test_evaluations_to_needs_the_share_to_hold_from_there_on():
+    assert A.first_budget_holding([10, 20, 30, 40], [0.96, 0.9, 0.95, 0.99]) == 30
+    assert A.first_budget_holding([10, 20], [0.99, 0.5]) is None
+    assert A.first_budget_holding([10, 20], [0.99, 0.99]) == 10
+
+
+@pytest.mark.parametrize("call, field", [
+    (lambda: A.solve_adaptive(scheme="grid"), "scheme"),
+    (lambda: A.solve_adaptive(budget=0), "budget"),
+    (lambda: A.solve_adaptive(budget=2.5), "budget"),
+    (lambda: A.solve_adaptive(budget=True), "budget"),
+    (lambda: A.solve_adaptive(seed=-1), "seed"),
+    (lambda: A.study_adaptive(budgets=[]), "budget"),
+    (lambda: A.study_adaptive(seeds=0), "seeds"),
+    (lambda: A.study_adaptive(seeds=[]), "seeds"),
+    (lambda: A.study_adaptive(scheme="CEM"), "scheme"),
+])
+def test_bad_input_names_its_field(call, field):
+    with pytest.raises(InputError, match=f"^{field}:"):
+        call()
+
+
+def test_cem_update_check_names_the_mistake():
+    def stub(points, values, n_elite):
+        raise NotImplementedError
+
+    def right(points, values, n_elite):
+        elite = points[np.argsort(values)[::-1][:n_elite]]
+        return elite.mean(), elite.std()
+
+    def lowest(points, values, n_elite):
+        elite = points[np.argsort(values)[:n_elite]]
+        return elite.mean(), elite.std()
+
+    def sample_sd(points, values, n_elite):
+        elite = points[np.argsort(values)[::-1][:n_elite]]
+        return elite.mean(), elite.std(ddof=1)
+
+    assert "not done yet" in str(exercises.check_cem_update(stub))
+    assert exercises.check_cem_update(right).passed
+    assert "LOWEST" in str(exercises.check_cem_update(lowest))
+    assert "ddof=1" in str(exercises.check_cem_update(sample_sd))
+    assert "all the points" in str(exercises.check_cem_update(lambda p, v, n: (p.mean(), p.std())))
+
+
+def test_figures_draw(monkeypatch):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from apbi_lite import adaptive_plots as P
+
+    task = paper_task()
+    figures = [P.objective_figure(task), P.uniform_waste_figure(task, seeds=50, n_max=60),
+               P.rounds_figure(task, axis=1, budget=12),
+               P.budget_figure(A.compare(task, (5, 10), 20)), P.two_peak_figure(A.two_peak_task(), 12, 20)]
+    for fig in figures:
+        assert fig.axes and fig.get_size_inches()[0] <= 10.5
+        plt.close(fig)
