@@ -1,0 +1,364 @@
+"""The table of readings: what each resolution of the paper's open choices gives (notebook 04).
+
+Section 5.2 reports "the optimal policy for the assumed input sets are (37, 43, 40)".
+Which readings of Definitions 1-6 and Algorithms 1-4 (:mod:`apbi_lite.readings`) give
+that? Everything here is computed in closed form (:func:`apbi_lite.references.closed_form`,
+about a millisecond per reading) or on the paper's 1 mm grid, except the optional share
+of seeds whose 300-sample pick is the paper's, which runs the sampled algorithm.
+
+Two facts shape the answers. The continuous optimum must be reported in whole mm, and
+rounding half up flips at k + 0.5 mm: y sits at 42.53 under the default reading, 0.03 mm
+from 42.5. And with the summed backup (Algorithm 4) the objective itself moves with the
+sample density rho (samples per mm); gamma and rho enter only as the product gamma rho.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+from typing import Callable, Iterable, Sequence
+
+import numpy as np
+
+from .errors import InputError
+from .readings import DEFAULT, OPTIONS, Reading
+from .references import axis_objectives, closed_form, dense_grid, sample_density
+from .sampling import sample_bounds
+from .study_engine import study
+from .task import Task, paper_task, task_from_dict
+
+#: Section 5.2: "the optimal policy for the assumed input sets are (37, 43, 40)" (mm).
+PAPER_OPTIMUM = (37.0, 43.0, 40.0)
+
+#: Sample densities (samples per mm on 0..150) worth showing: about 20 and 54 samples,
+#: the 1 mm grid (about 150), 300 samples, and two much denser ones.
+SHOWN_DENSITIES = (0.13, 0.36, 1.0, 2.0, 10.0, 100.0)
+
+
+def round_half_up(v) -> np.ndarray:
+    """Round to whole millimetres with halves going up (42.5 -> 43), as a reader would."""
+    return np.floor(np.asarray(v, dtype=float) + 0.5)
+
+
+def flip_margin(v) -> np.ndarray:
+    """Signed distance (mm) from the nearest k + 0.5, where rounding half up flips:
+    42.534 -> +0.034 (it rounds to 43, and 0.034 mm less would make it 42)."""
+    v = np.asarray(v, dtype=float)
+    return v - (np.floor(v) + 0.5)
+
+
+def with_gamma(task: Task, gamma: float) -> Task:
+    """The same task with another discount factor (the paper never states its gamma)."""
+    return task_from_dict({**task.to_dict(), "gamma": gamma})
+
+
+def reordered(task: Task, order: Sequence[str]) -> Task:
+    """The same task with the horizons decided in another order (Algorithm 1's h counts
+    down and Algorithm 4 backs up from h - 1; which axis is h = 3 the paper leaves to Fig. 3)."""
+    if sorted(order) != sorted(task.axes):
+        raise InputError("order", f"must be a permutation of {', '.join(task.axes)}, got {', '.join(order)}")
+    d = task.to_dict()
+    pick = lambda sensor: {a: sensor[a] for a in order}  # noqa: E731
+    return task_from_dict({"range": pick(d["range"]), "main": pick(d["main"]),
+                           "observers": [pick(o) for o in d["observers"]], "gamma": d["gamma"]})
+
+
+def _tied(values: np.ndarray) -> np.ndarray:
+    """Which entries equal the largest to within 1e-9 (relative): ties, not rounding noise."""
+    return np.isclose(values, values.max(), rtol=1e-9, atol=0.0)
+
+
+def whole_mm_optimum(task: Task, reading: Reading = DEFAULT, density: float | None = None
+                     ) -> tuple[np.ndarray, np.ndarray]:
+    """The best whole millimetre of each axis's objective at ``density`` (samples per mm;
+    ``None``: the limit), and whether two whole mm tie (the lower is returned, as
+    ``argmax`` does). Samples rounded to 1 mm can only land on whole millimetres, so as
+    they grow dense their pick aims here, not at the continuous optimum."""
+    picks, ties = [], []
+    for (lo, hi), mixtures in zip(sample_bounds(task, reading), axis_objectives(task, reading, density)):
+        mm = np.arange(math.ceil(lo), math.floor(hi) + 1, dtype=float)
+        best = mm[_tied(np.max([mix(mm) for mix in mixtures], axis=0))]
+        picks.append(best[0])
+        ties.append(best.size > 1)
+    return np.array(picks), np.array(ties)
+
+
+def optimum_ties(task: Task, reading: Reading = DEFAULT, density: float | None = None) -> np.ndarray:
+    """Per axis, whether the continuous optimum is a tie between two places: with
+    observations "max" two observers' peaks can be equally high (Table 1's z: observers 1
+    and 2 mirror each other about the main sensor), and the closed form then returns the
+    first observer's. Ties inside one observer's mixture are not looked for."""
+    out = []
+    for mixtures in axis_objectives(task, reading, density):
+        modes = np.array([mix.mode() for mix in mixtures])
+        values = np.array([max(m(u) for m in mixtures) for u in modes])
+        tied = modes[_tied(values)]
+        out.append(bool(np.ptp(tied) > 1e-6))
+    return np.array(out)
+
+
+#: A sample density (per mm) large enough to stand for "as n grows", yet finite: where
+#: the dense limit ties two whole millimetres (observations "max": one observer's peak
+#: exactly between them), the reward term, which every finite n keeps, decides.
+LARGE_DENSITY = 1e6
+
+
+def converges_to(task: Task, reading: Reading = DEFAULT) -> tuple[np.ndarray, np.ndarray]:
+    """Where the picks, reported in whole mm, settle as the samples grow dense, and
+    whether that is a tie, per axis.
+
+    Under 1 mm rounding: the best whole mm at :data:`LARGE_DENSITY`. Without rounding the
+    picks scatter around the continuous optimum, so the report is that optimum rounded
+    half up, and a tie when the optimum sits exactly on a flip (k + 0.5) or ties with
+    another peak: there the reported millimetre is a coin flip at every n.
+    """
+    if reading.rounding == "1mm":
+        return whole_mm_optimum(task, reading, LARGE_DENSITY)
+    optimum = closed_form(task, reading)
+    return round_half_up(optimum), optimum_ties(task, reading) | np.isclose(flip_margin(optimum), 0.0, atol=1e-9)
+
+
+@dataclass(frozen=True)
+class ReadingRow:
+    """What one reading gives for a task, every position in mm (axes in the task's order)."""
+
+    reading: Reading
+    optimum: np.ndarray  # the continuous optimum (closed form, limit of dense samples)
+    optimum_tie: np.ndarray  # per axis, whether that optimum ties with another place
+    converges_to: np.ndarray  # where the picks go in whole mm as n grows (:func:`converges_to`)
+    tie: np.ndarray  # per axis, whether converges_to is a tie between two whole mm
+    grid_1mm: np.ndarray  # APBI on the 1 mm grid: section 5.2's "fine discretization"
+    reported: np.ndarray  # what the paper reports, to compare with
+    share_at_n: float | None  # share of seeds whose n-sample pick, rounded half up, is ``reported``
+
+    @property
+    def half_up(self) -> np.ndarray:
+        return round_half_up(self.optimum)
+
+    @property
+    def reproduces(self) -> bool:
+        """Whether the continuous optimum rounds half up to the reported optimum."""
+        return bool(np.array_equal(self.half_up, self.reported))
+
+    @property
+    def margin(self) -> np.ndarray:
+        return flip_margin(self.optimum)
+
+
+def all_readings(sample_sets: Sequence[str] = ("shared",)) -> list[Reading]:
+    """Every sigma rule x observation combination x backup x sample rounding (in the
+    order of :data:`apbi_lite.readings.OPTIONS`), for the given sample-set options."""
+    choices = [OPTIONS["sigma"], OPTIONS["observations"], OPTIONS["backup"], OPTIONS["rounding"], tuple(sample_sets)]
+    return [Reading(*c) for c in itertools.product(*choices)]
+
+
+def readings_table(task: Task | None = None, readings: Iterable[Reading] | None = None, seeds: int = 200,
+                   samples: int = 300, reported: Sequence[float] = PAPER_OPTIMUM) -> list[ReadingRow]:
+    """One :class:`ReadingRow` per reading (default: :func:`all_readings`).
+
+    ``seeds`` > 0 also runs APBI on ``samples`` uniform samples for seeds 0..seeds-1
+    (about 30 ms per reading at 200 seeds) and records how often the pick, rounded half
+    up, is ``reported`` (Table 2 reports (37, 43, 40) at 300 samples); 0 skips it.
+    """
+    task = task or paper_task()
+    reported = np.asarray(reported, dtype=float)
+    if reported.shape != (len(task.axes),):
+        raise InputError("reported", f"needs one value per axis ({len(task.axes)}), got {reported.size}")
+    rows = []
+    for reading in (all_readings() if readings is None else readings):
+        optimum = closed_form(task, reading)
+        limit, tie = converges_to(task, reading)
+        _, grid = dense_grid(task, 1.0, reading)
+        share = None
+        if seeds > 0:
+            picks = study(task, samples=[samples], seeds=seeds, reading=reading).rows[0].picks
+            share = float(np.mean(np.all(round_half_up(picks) == reported, axis=1)))
+        rows.append(ReadingRow(reading, optimum, optimum_ties(task, reading), limit, tie, grid.policy, reported, share))
+    return rows
+
+
+def _cells(values, fmt: str, ties=None) -> str:
+    """Fixed-width cells, each followed by ``~`` where ``ties`` marks a tie, else a space."""
+    ties = np.zeros(len(values), dtype=bool) if ties is None else ties
+    return "".join(f"{v:{fmt}}{'~' if t else ' '}" for v, t in zip(values, ties))
+
+
+def format_readings_table(rows: Sequence[ReadingRow], axes: Sequence[str] = ("x", "y", "z"),
+                          default: Reading = DEFAULT, samples: int = 300) -> str:
+    """The rows as fixed-width text: ``*`` marks the default reading, ``~`` a tie (the
+    value shown is the lower, or the first observer's)."""
+    k = len(axes)
+    head = (f"  {'sigma':<16} {'obs':<4} {'backup':<6} {'round':<5} | {'optimum, closed form':<{8 * k}}| "
+            f"{'half up':<{4 * k}} {'=paper':<6}| {'margin from k+0.5':<{7 * k}}| "
+            f"{'converges':<{4 * k}}| {'1 mm grid':<{4 * k}}| {samples} samples")
+    sub = (f"  {'':<16} {'':<4} {'':<6} {'':<5} | " + "".join(f"{a:>7} " for a in axes) + "| "
+           + "".join(f"{a:>3} " for a in axes) + f" {'':<6}| " + "".join(f"{a:>6} " for a in axes) + "| "
+           + "".join(f"{a:>3} " for a in axes) + "| " + "".join(f"{a:>3} " for a in axes) + "| =paper")
+    lines = [head, sub]
+    for r in rows:
+        rd = r.reading
+        share = "" if r.share_at_n is None else f"{r.share_at_n:>6.1%}"
+        lines.append(
+            f"{'*' if rd == default else ' '} {rd.sigma:<16} {rd.observations:<4} {rd.backup:<6} {rd.rounding:<5} | "
+            + _cells(r.optimum, ">7.3f", r.optimum_tie) + "| " + _cells(r.half_up, ">3.0f", r.optimum_tie)
+            + f" {'yes' if r.reproduces else 'no':<6}| " + _cells(r.margin, ">+6.3f") + "| "
+            + _cells(r.converges_to, ">3.0f", r.tie) + "| " + _cells(r.grid_1mm, ">3.0f") + f"| {share}".rstrip())
+    return "\n".join(lines)
+
+
+@dataclass(frozen=True)
+class DensityRow:
+    """The objective's own optimum at one sample density (samples per mm)."""
+
+    density: float | None  # None: the limit of dense samples
+    samples: float | None  # the sample count giving that density on the first axis's interval
+    optimum: np.ndarray  # continuous optimum, mm
+    whole_mm: np.ndarray  # best whole mm (where 1 mm-rounded samples at that density aim)
+
+
+def density_sweep(task: Task | None = None, densities: Sequence[float] = SHOWN_DENSITIES,
+                  reading: Reading = DEFAULT) -> list[DensityRow]:
+    """The optimum at each density, then the limit (``closed_form(density=...)``).
+
+    With the summed backup, the backup of axis a is rho times a constant: the larger rho,
+    the less the reward R_a (the main sensor) counts against the observers' beliefs.
+    """
+    task = task or paper_task()
+    per_mm = float(sample_density(task, 1, reading)[0])  # samples per mm for one sample
+    rows = []
+    for rho in list(densities) + [None]:
+        samples = None if rho is None else rho / per_mm
+        rows.append(DensityRow(rho, samples, closed_form(task, reading, rho), whole_mm_optimum(task, reading, rho)[0]))
+    return rows
+
+
+def format_density_sweep(rows: Sequence[DensityRow], axes: Sequence[str] = ("x", "y", "z"), axis: str = "y") -> str:
+    """The sweep as text, with the distance of ``axis`` from its rounding flip."""
+    i = list(axes).index(axis)
+    lines = [f"{'samples/mm':>10} {'~samples':>9}  " + "".join(f"{a:>8}" for a in axes)
+             + f"  {axis + ' - flip':>9}  {'half up':<{5 * len(axes)}}  best whole mm"]
+    for r in rows:
+        rho = "limit" if r.density is None else f"{r.density:g}"
+        n = "inf" if r.samples is None else f"{r.samples:.0f}"
+        lines.append(f"{rho:>10} {n:>9}  " + "".join(f"{v:>8.3f}" for v in r.optimum)
+                     + f"  {flip_margin(r.optimum[i]):>+9.3f}  " + "".join(f"{v:>4.0f} " for v in round_half_up(r.optimum))
+                     + "  " + "".join(f"{v:>4.0f} " for v in r.whole_mm).rstrip())
+    return "\n".join(lines)
+
+
+def _log_crossing(f: Callable[[float], float], lo: float, hi: float, what: str) -> float:
+    """The root of f between densities lo and hi, bisected on a log scale (f changes sign)."""
+    from scipy.optimize import brentq
+
+    flo, fhi = f(lo), f(hi)
+    if np.sign(flo) == np.sign(fhi):
+        raise InputError("density", f"{what} does not change between {lo:g} and {hi:g} samples per mm")
+    return float(math.exp(brentq(lambda t: f(math.exp(t)), math.log(lo), math.log(hi), xtol=1e-12)))
+
+
+def crossing_density(task: Task | None = None, axis: str = "y", level: float = 42.5, reading: Reading = DEFAULT,
+                     lo: float = 1e-3, hi: float = 1e6) -> float:
+    """The sample density (per mm) at which the objective's continuous optimum on ``axis``
+    crosses ``level`` mm (default: y reaching 42.5, where it starts to round to 43)."""
+    task = task or paper_task()
+    i = task.axes.index(axis)
+    return _log_crossing(lambda rho: closed_form(task, reading, rho)[i] - level, lo, hi,
+                         f"the {axis} optimum's side of {level:g} mm")
+
+
+def whole_mm_crossing_density(task: Task | None = None, axis: str = "y", low_mm: float = 42.0, high_mm: float = 43.0,
+                              reading: Reading = DEFAULT, lo: float = 1e-3, hi: float = 1e6) -> float:
+    """The density at which the objective on ``axis`` values ``high_mm`` as much as
+    ``low_mm``: above it, samples rounded to 1 mm prefer ``high_mm`` (observations "sum")."""
+    task = task or paper_task()
+    i = task.axes.index(axis)
+
+    def gap(rho: float) -> float:
+        mixtures = axis_objectives(task, reading, rho)[i]
+        return float(max(m(high_mm) for m in mixtures) - max(m(low_mm) for m in mixtures))
+
+    return _log_crossing(gap, lo, hi, f"which of {low_mm:g} and {high_mm:g} mm is better")
+
+
+@dataclass(frozen=True)
+class GammaRow:
+    """What one discount factor gives: in the limit, at one sample per mm, and on the 1 mm grid."""
+
+    gamma: float
+    limit: np.ndarray
+    at_1_per_mm: np.ndarray
+    grid_1mm: np.ndarray
+
+
+def gamma_sweep(task: Task | None = None, gammas: Sequence[float] = (0.0, 0.5, 0.9, 0.95, 0.99),
+                reading: Reading = DEFAULT) -> list[GammaRow]:
+    """The optimum for each gamma. Under the summed backup the limit does not depend on
+    gamma > 0 (gamma scales every backup term alike); at a finite density rho only the
+    product gamma rho matters."""
+    task = task or paper_task()
+    rows = []
+    for g in gammas:
+        t = with_gamma(task, g)
+        rows.append(GammaRow(g, closed_form(t, reading), closed_form(t, reading, 1.0), dense_grid(t, 1.0, reading)[1].policy))
+    return rows
+
+
+def format_gamma_sweep(rows: Sequence[GammaRow], axes: Sequence[str] = ("x", "y", "z")) -> str:
+    cols = lambda v, fmt: "".join(f"{x:{fmt}}" for x in v)  # noqa: E731
+    lines = [f"{'gamma':>5}  {'limit (dense samples)':<{8 * len(axes)}}  {'1 sample per mm':<{8 * len(axes)}}  1 mm grid",
+             f"{'':>5}  " + cols(axes, ">8") + "  " + cols(axes, ">8") + "  " + cols(axes, ">4")]
+    for r in rows:
+        lines.append(f"{r.gamma:>5.2f}  " + cols(r.limit, ">8.3f") + "  " + cols(r.at_1_per_mm, ">8.3f") + "  "
+                     + cols(r.grid_1mm, ">4.0f"))
+    return "\n".join(lines)
+
+
+def horizon_orders(task: Task | None = None, reading: Reading = DEFAULT) -> list[tuple[tuple[str, ...], np.ndarray]]:
+    """For every order of deciding the axes, the continuous optimum (in the task's own
+    axis order, so rows compare): the first axis backs up from the second, and so on."""
+    task = task or paper_task()
+    out = []
+    for order in itertools.permutations(task.axes):
+        optimum = dict(zip(order, closed_form(reordered(task, order), reading)))
+        out.append((order, np.array([optimum[a] for a in task.axes])))
+    return out
+
+
+def without_backup(task: Task | None = None, reading: Reading = DEFAULT) -> np.ndarray:
+    """The optimum if gamma alpha_h' is added outside the product with the belief, as
+    Definition 6 writes it: it is then the same for every sample and drops out of the
+    argmax, which is the optimum of gamma = 0."""
+    return closed_form(with_gamma(task or paper_task(), 0.0), reading)
+
+
+def format_horizon_orders(rows: Sequence[tuple[tuple[str, ...], np.ndarray]], axes: Sequence[str] = ("x", "y", "z"),
+                          reported: Sequence[float] = PAPER_OPTIMUM) -> str:
+    """:func:`horizon_orders` as text, each row with its rounding and whether it is the paper's."""
+    width = 5 * len(axes) - 1
+    lines = [f"{'order':<{width}}" + "".join(f"{a:>8}" for a in axes) + "   half up      =paper"]
+    for order, optimum in rows:
+        half = round_half_up(optimum)
+        lines.append(f"{' -> '.join(order):<{width}}" + "".join(f"{v:>8.3f}" for v in optimum) + "   "
+                     + "".join(f"{v:>4.0f}" for v in half) + f"   {'yes' if np.array_equal(half, reported) else 'no'}")
+    return "\n".join(lines)
+
+
+def sensor_table(task: Task | None = None, reading: Reading = DEFAULT) -> str:
+    """Table 1 with the Gaussian each interval becomes under ``reading`` (Definitions 3-4):
+    the midpoint as mean, the width over the sigma rule's divisor as standard deviation."""
+    from .gaussian import from_interval
+
+    task = task or paper_task()
+    sensors = [("main (reward R)", task.main)] + [(f"observer {i + 1} (b, Z)", o) for i, o in enumerate(task.observers)]
+    lines = [f"sigma rule {reading.sigma!r}: sd = width / {reading.sigma_divisor:.4g}",
+             f"{'sensor':<20}" + "".join(f"{a + ' interval':>16}{'mean':>7}{'sd':>6}" for a in task.axes)]
+    for name, sensor in sensors:
+        cells = []
+        for a in task.axes:
+            lo, hi = sensor[a]
+            mean, sd = from_interval(lo, hi, reading.sigma_divisor)
+            cells.append(f"{f'{lo:g}..{hi:g}':>16}{float(mean):>7.2f}{float(sd):>6.2f}")
+        lines.append(f"{name:<20}" + "".join(cells))
+    lines.append((f"{'range':<20}" + "".join(f"{f'{lo:g}..{hi:g}':>16}{'':>13}" for lo, hi in task.range_array())).rstrip())
+    return "\n".join(lines)
