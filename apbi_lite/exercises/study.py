@@ -1,0 +1,235 @@
+"""Checks for the exercises of notebooks 04 (reading the paper) and 05 (the sample-count study)."""
+
+from __future__ import annotations
+
+import math
+from typing import Callable
+
+import numpy as np
+
+from ..gaussian import from_interval
+from ..readings import DEFAULT, SIGMA_DIVISORS
+from ..references import closed_form
+from ..sampling import uniform_samples
+from ..study_engine import study
+from ..survey import with_gamma
+from ..task import paper_task
+from .checking import Feedback, run_check
+
+# --- Notebook 04, exercise 1: the standard deviation under a sigma rule --------------
+
+#: Intervals of Table 1 to try (main x, main y, observer 2 x, observer 3 z), in mm.
+_INTERVALS = [(35.0, 44.0), (40.0, 44.0), (31.0, 47.0), (39.0, 46.0)]
+
+#: How a k-sigma rule is misread: the divisor used instead of 2k, and what to say.
+_SIGMA_MISTAKES: list[tuple[Callable[[float, float, str], float | None], str]] = [
+    (lambda lo, hi, rule: (hi - lo) / float(rule.split("-")[0]) if rule.endswith("-sigma") else None,
+     "you divided the width by k; under '{rule}' the interval is the mean +- k sd, so it spans 2k sd: "
+     "divide the width by 2k"),
+    (lambda lo, hi, rule: (hi - lo) ** 2 / 12 if rule == "uniform-variance" else None,
+     "width^2 / 12 is the uniform's variance; the standard deviation is its square root, width / sqrt(12)"),
+    (lambda lo, hi, rule: (hi - lo) / 12 if rule == "uniform-variance" else None,
+     "you divided by 12; the uniform's variance is width^2 / 12, so the sd is width / sqrt(12)"),
+    (lambda lo, hi, rule: ((hi - lo) / SIGMA_DIVISORS[rule]) ** 2 if rule in SIGMA_DIVISORS else None,
+     "that is the variance; return the standard deviation (its square root)"),
+    (lambda lo, hi, rule: (lo + hi) / 2,
+     "that is the mean (the midpoint); the question asks for the standard deviation"),
+]
+
+
+def check_sigma(answer: Callable[[float, float, str], float]) -> Feedback:
+    """Check ``answer(lo, hi, rule)``, the standard deviation of the Gaussian built from
+    a sensor interval [lo, hi] (mm) under each sigma rule of :mod:`apbi_lite.readings`."""
+
+    def compare() -> list[str]:
+        for rule, divisor in SIGMA_DIVISORS.items():
+            for lo, hi in _INTERVALS:
+                expected = float(from_interval(lo, hi, divisor)[1])
+                got = float(answer(lo, hi, rule))
+                if math.isclose(got, expected, rel_tol=1e-9):
+                    continue
+                for mistake, message in _SIGMA_MISTAKES:
+                    wrong = mistake(lo, hi, rule)
+                    if wrong is not None and math.isclose(got, wrong, rel_tol=1e-9):
+                        return [f"rule '{rule}', interval [{lo:g}, {hi:g}] mm: {message.format(rule=rule)}"]
+                return [f"rule '{rule}', interval [{lo:g}, {hi:g}] mm: expected {expected:.4f} mm "
+                        f"(width / {divisor:.4g}), got {got:.4f}"]
+        return []
+
+    return run_check("sigma rule", compare,
+                     "right for every rule on four of Table 1's intervals (main y under '2-sigma': 1 mm)")
+
+
+# --- Notebook 04, exercise 2: which way does y move? ---------------------------------
+
+def _y(task=None, reading=DEFAULT, density=None) -> float:
+    return float(closed_form(task or paper_task(), reading, density)[1])
+
+
+#: Each change: (what it compares, y before, y after, why). Computed when checked.
+Y_CHANGES: dict[str, tuple[str, Callable[[], float], Callable[[], float], str]] = {
+    "backup mean instead of sum": (
+        "dense limit, default reading vs backup='mean'", lambda: _y(), lambda: _y(reading=DEFAULT.with_(backup="mean")),
+        "the mean backup does not grow with n, so the reward (the main sensor's y, midpoint 42 mm) keeps "
+        "its pull on y"),
+    "1 sample per mm instead of the dense limit": (
+        "default reading, density 1/mm vs the limit", lambda: _y(), lambda: _y(density=1.0),
+        "at a finite density the summed backup is finite, so the reward (midpoint 42 mm) still counts"),
+    "10 samples per mm instead of 1": (
+        "default reading, density 1/mm vs 10/mm", lambda: _y(density=1.0), lambda: _y(density=10.0),
+        "more samples make the summed backup larger, so the reward counts less and y goes toward the limit"),
+    "gamma 0.5 instead of 0.95, dense limit": (
+        "dense limit, gamma 0.95 vs 0.5", lambda: _y(), lambda: _y(with_gamma(paper_task(), 0.5)),
+        "in the limit the reward term vanishes on every axis with a next one, and gamma scales every "
+        "backup term alike, so it cancels in the argmax"),
+    "gamma 0.5 instead of 0.95, 1 sample per mm": (
+        "density 1/mm, gamma 0.95 vs 0.5", lambda: _y(density=1.0), lambda: _y(with_gamma(paper_task(), 0.5), density=1.0),
+        "at a finite density only gamma x density matters: halving gamma is like halving the samples"),
+    "observations max instead of sum": (
+        "dense limit, observations 'sum' vs 'max'", lambda: _y(), lambda: _y(reading=DEFAULT.with_(observations="max")),
+        "the max keeps one observer's belief: observer 1's y (41..44 mm) peaks at its midpoint 42.5, "
+        "below the sum's 42.53"),
+    "per-axis sample sets instead of shared, 300 samples": (
+        "300 samples, sample_sets 'shared' vs 'per-axis'",
+        lambda: _y(density=300 / 150), lambda: _y(reading=DEFAULT.with_(sample_sets="per-axis"), density=[2.0, 1.0, 2.0]),
+        "y's objective backs up from z's samples, and z's are still 300 on 0..150 mm; spreading y's own "
+        "samples over 0..300 mm changes the density x backs up from, not y"),
+}
+
+_DIRECTIONS = ("up", "down", "same")
+
+
+def true_direction(change: str) -> tuple[str, float, float]:
+    """Which way the y optimum moves under ``change`` (a key of :data:`Y_CHANGES`), with
+    the values before and after (mm); "same" when it moves less than 1e-6 mm."""
+    _, before, after, _ = Y_CHANGES[change]
+    b, a = before(), after()
+    return ("same" if abs(a - b) < 1e-6 else "up" if a > b else "down"), b, a
+
+
+def check_y_direction(answer: Callable[[str], str]) -> Feedback:
+    """Check ``answer(change)``: "up", "down" or "same" for the y optimum under each
+    change in :data:`Y_CHANGES`, against the closed form."""
+
+    def compare() -> list[str]:
+        problems = []
+        for change, (what, _, _, why) in Y_CHANGES.items():
+            said = answer(change)
+            if not isinstance(said, str) or said.strip().lower() not in _DIRECTIONS:
+                return [f"'{change}': answer 'up', 'down' or 'same', got {said!r}"]
+            truth, before, after = true_direction(change)
+            if said.strip().lower() != truth:
+                problems.append(f"'{change}': you said {said.strip().lower()}; y goes {truth}, "
+                                f"{before:.3f} -> {after:.3f} mm ({what}): {why}")
+        return problems
+
+    return run_check("which way y moves", compare,
+                     f"all {len(Y_CHANGES)} right: under the summed backup the reward pulls y toward 42 mm, "
+                     "less the more samples there are")
+
+
+# --- Notebook 05, exercise 1: the share of seeds within 2 mm --------------------------
+
+def _reference_share(picks: np.ndarray, optimum: np.ndarray, mm: float) -> float:
+    return float(np.mean(np.all(np.abs(picks - optimum) <= mm + 1e-9, axis=1)))
+
+
+#: Misreadings of "within mm of the optimum on every axis": (share they give, what to say).
+_SHARE_MISTAKES: list[tuple[Callable[[np.ndarray, np.ndarray, float], float], str]] = [
+    (lambda p, o, mm: float(np.mean(np.any(np.abs(p - o) <= mm, axis=1))),
+     "it matches 'within on ANY axis': a seed counts only when every axis is within (np.all over axis 1)"),
+    (lambda p, o, mm: float(np.mean(np.linalg.norm(p - o, axis=1) <= mm)),
+     "it matches the Euclidean distance; the share asks for each axis within mm (the max norm)"),
+    (lambda p, o, mm: float(np.mean(np.abs(p - o) <= mm)),
+     "it matches the share of single coordinates within mm; count seeds, with all their axes within"),
+    (lambda p, o, mm: float(np.mean(np.all(p - o <= mm, axis=1))),
+     "it matches the signed error: a pick far below the optimum is not within; take the absolute error"),
+    (lambda p, o, mm: float(np.mean(np.all(np.abs(p - o) < mm, axis=1))),
+     "it matches a strict '<': a pick exactly mm away counts as within (use '<=')"),
+    (lambda p, o, mm: 100 * float(np.mean(np.all(np.abs(p - o) <= mm, axis=1))),
+     "it matches a percentage; return a fraction between 0 and 1"),
+]
+
+
+def check_share_within(answer: Callable[[np.ndarray, np.ndarray, float], float]) -> Feedback:
+    """Check ``answer(picks, optimum, mm)``: the share of seeds (rows of ``picks``,
+    (seeds, axes) mm) within ``mm`` of ``optimum`` on every axis, as
+    :meth:`apbi_lite.study_engine.CountStats.within` computes it."""
+    result = study(paper_task(), samples=[54, 300], seeds=1000)
+    whole = np.array([37.0, 43.0, 40.0])
+    # errors (2, 0, 0), (1.5, 1.5, 0), (1.5, 1.5, 1.5), (3, 0, 0), (-3, 0, 0): each misreading counts differently
+    edge = whole + np.array([[2.0, 0, 0], [1.5, 1.5, 0], [1.5, 1.5, 1.5], [3.0, 0, 0], [-3.0, 0, 0]])
+    cases = [
+        ("54-sample picks vs the closed form, 2 mm", result.row(54).picks, result.optimum, 2.0),
+        ("300-sample picks vs the closed form, 1 mm", result.row(300).picks, result.optimum, 1.0),
+        ("five picks vs (37, 43, 40), 2 mm (one is exactly 2 mm off on x)", edge, whole, 2.0),
+    ]
+
+    def compare() -> list[str]:
+        for name, picks, optimum, mm in cases:
+            expected = _reference_share(picks, optimum, mm)
+            got = float(answer(picks.copy(), optimum.copy(), mm))
+            if math.isclose(got, expected, abs_tol=1e-12):
+                continue
+            for mistake, message in _SHARE_MISTAKES:
+                if not math.isclose(mistake(picks, optimum, mm), expected, abs_tol=1e-12) and \
+                        math.isclose(got, mistake(picks, optimum, mm), abs_tol=1e-12):
+                    return [f"{name}: {message}"]
+            return [f"{name}: expected {expected:.4f}, got {got:.4f}"]
+        return []
+
+    return run_check("share within 2 mm", compare,
+                     f"matches the study: {result.row(54).within(2.0):.1%} of 1000 seeds are within 2 mm on every "
+                     f"axis at 54 samples, {result.row(300).within(2.0):.1%} at 300")
+
+
+# --- Notebook 05, exercise 2: a sample within 1 mm of the optimum --------------------
+
+def hit_probability(n: int, mm: float = 1.0, width: float = 150.0) -> float:
+    """The chance that at least one of n uniform samples on an interval of ``width`` mm
+    falls within ``mm`` of a point at least ``mm`` inside it: 1 - (1 - 2 mm / width)^n."""
+    return 1.0 - (1.0 - 2.0 * mm / width) ** n
+
+
+_HIT_MISTAKES: list[tuple[Callable[[int, float, float], float], str]] = [
+    (lambda n, mm, w: 1 - (1 - mm / w) ** n,
+     "it matches 1 - (1 - mm / 150)^n: a window on one side only (within mm of the optimum is a window "
+     "2 mm wide), or a width of 300 mm (y's range; Definition 1 samples every axis on [0, h_min] = [0, 150])"),
+    (lambda n, mm, w: (1 - 2 * mm / w) ** n,
+     "that is the chance that NO sample falls within; take 1 minus it"),
+    (lambda n, mm, w: (2 * mm / w) ** n,
+     "that is the chance that EVERY sample falls within; at least one is 1 - P(none)"),
+    (lambda n, mm, w: min(1.0, n * 2 * mm / w),
+     "it matches n x 2 mm / width, which counts overlaps twice (it passes 1 at n = 75); use 1 - P(none)"),
+]
+
+
+def check_hit_probability(answer: Callable[..., float]) -> Feedback:
+    """Check ``answer(n, mm=1.0, width=150.0)`` against the closed form, and report how it
+    compares with the share of 1000 seeds in which a sample lands within 1 mm of y's
+    optimum (default reading: samples rounded to whole mm, which changes nothing here:
+    42 and 43 are the whole mm within 1 mm of 42.53, each 1/150 likely)."""
+    cases = [(1, 1.0), (20, 1.0), (54, 1.0), (150, 1.0), (300, 1.0), (54, 2.0)]
+    task = paper_task()
+    y = task.axes.index("y")
+    optimum = closed_form(task, DEFAULT)[y]
+    draws = uniform_samples(task, 300, np.arange(1000), DEFAULT)[y]
+
+    def empirical(n: int) -> float:
+        return float(np.mean(np.any(np.abs(draws[:, :n] - optimum) <= 1.0, axis=1)))
+
+    def compare() -> list[str]:
+        for n, mm in cases:
+            expected = hit_probability(n, mm, 150.0)
+            got = float(answer(n, mm=mm, width=150.0))
+            if math.isclose(got, expected, rel_tol=1e-9):
+                continue
+            for mistake, message in _HIT_MISTAKES:
+                if math.isclose(got, mistake(n, mm, 150.0), rel_tol=1e-9):
+                    return [f"n = {n}, within {mm:g} mm: {message}"]
+            return [f"n = {n}, within {mm:g} mm: expected {expected:.4f}, got {got:.4f}"]
+        return []
+
+    note = "matches the closed form; the study's 1000 seeds (y within 1 mm): " + ", ".join(
+        f"n = {n}: {hit_probability(n):.3f} vs {empirical(n):.3f}" for n in (20, 54, 150, 300))
+    return run_check("a sample within 1 mm", compare, note)
