@@ -7,17 +7,24 @@ policy, and the water lands where the policy puts it (or does not).
 - ``trajectory``: the policy frame convention, the pour's waypoints and their IK.
 - ``water``: where the stream lands.
 - ``scene``: the meshcat animation and its static HTML page.
+- ``plots``: the notebook's figures (joint angles, where the water lands).
 - ``command``: the ``apbi-lite pour`` subcommand.
 
 Importing this package loads neither torch, pytorch-kinematics nor meshcat; the
 functions load them on first use.
 """
 
-from apbi_lite.robot.kinematics import forward_kinematics, inverse_kinematics, jacobian, pose_errors
+from apbi_lite.robot.kinematics import (
+    forward_kinematics,
+    inverse_kinematics,
+    jacobian,
+    pose_error_vector,
+    pose_errors,
+)
 from apbi_lite.robot.model import JOINT_LIMITS
 from apbi_lite.robot.trajectory import Layout, PourTrajectory, UnreachablePoseError, plan_pour
 
 __all__ = [
     "JOINT_LIMITS", "Layout", "PourTrajectory", "UnreachablePoseError", "forward_kinematics", "inverse_kinematics",
-    "jacobian", "plan_pour", "pose_errors",
+    "jacobian", "plan_pour", "pose_error_vector", "pose_errors",
 ]

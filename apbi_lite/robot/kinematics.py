@@ -120,14 +120,24 @@ def jacobian(q: ArrayLike) -> np.ndarray:
     return arm_chain().jacobian(flat).numpy().reshape(*q.shape[:-1], 6, 7)
 
 
-def pose_errors(q: ArrayLike, poses: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-    """Position error (m) and rotation error (rad) of the flange at ``q`` from ``poses``."""
+def pose_error_vector(q: ArrayLike, poses: ArrayLike) -> np.ndarray:
+    """What is left to do (..., 6) from the flange at ``q`` to ``poses``, in the shoulder
+    frame: the position difference (m), then the rotation vector (rad) that turns the
+    current orientation into the target one. The vector a Jacobian step drives to zero."""
+    from scipy.spatial.transform import Rotation
+
     reached = forward_kinematics(q)
     poses = _poses(poses, "poses")
-    position = np.linalg.norm(reached[..., :3, 3] - poses[..., :3, 3], axis=-1)
-    relative = np.swapaxes(poses[..., :3, :3], -1, -2) @ reached[..., :3, :3]
-    cosine = np.clip((np.trace(relative, axis1=-2, axis2=-1) - 1.0) / 2.0, -1.0, 1.0)
-    return position, np.arccos(cosine)
+    reached, poses = np.broadcast_arrays(reached, poses)
+    turn = poses[..., :3, :3] @ np.swapaxes(reached[..., :3, :3], -1, -2)
+    rotation = Rotation.from_matrix(turn.reshape(-1, 3, 3)).as_rotvec().reshape(*turn.shape[:-2], 3)
+    return np.concatenate([poses[..., :3, 3] - reached[..., :3, 3], rotation], axis=-1)
+
+
+def pose_errors(q: ArrayLike, poses: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """Position error (m) and rotation error (rad) of the flange at ``q`` from ``poses``."""
+    error = pose_error_vector(q, poses)
+    return np.linalg.norm(error[..., :3], axis=-1), np.linalg.norm(error[..., 3:], axis=-1)
 
 
 def within_limits(q: ArrayLike, tolerance: float = 1e-9) -> np.ndarray:

@@ -45,6 +45,17 @@ DISTAL_PER_PROXIMAL = 48.0 / 140.0
 FINGER_HALF_THICKNESS = 0.0075
 
 
+def dh_forward_kinematics(q: ArrayLike) -> np.ndarray:
+    """The flange pose (4, 4) in DH frame 0 straight from ``DH_TABLE``, for one
+    configuration ``q`` (7,): the product of T_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)."""
+    pose = np.eye(4)
+    for (a, alpha, d), theta in zip(DH_TABLE, np.asarray(q, dtype=float)):
+        ct, st, ca, sa = math.cos(theta), math.sin(theta), math.cos(alpha), math.sin(alpha)
+        pose = pose @ np.array([[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st],
+                                [0.0, sa, ca, d], [0.0, 0.0, 0.0, 1.0]])
+    return pose
+
+
 def urdf_text() -> str:
     """The shipped URDF (package data ``apbi_lite/data/wam7.urdf``)."""
     return resources.files("apbi_lite.data").joinpath(URDF_RESOURCE).read_text()
