@@ -18,29 +18,13 @@ import apbi_lite
 from apbi_lite.errors import InputError
 from apbi_lite.robot import plan_pour
 from apbi_lite.robot import command
-from apbi_lite.robot.scene import pour_page, visualizer
+from apbi_lite.robot.scene import live_servers, pour_page, visualizer
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
                  "--disable-component-update", "--disable-sync"]
 JSON_KEYS = {"policy", "waypoints", "max_position_error_mm", "max_rotation_error_deg", "max_joint_step_deg",
              "within_limits", "landing_offset_mm", "lands_in_glass", "html_bytes"}
-
-
-def meshcat_servers_of_this_process() -> list[int]:
-    """pids of meshcat server processes whose parent is this test process."""
-    found = []
-    for entry in Path("/proc").iterdir():
-        if not entry.name.isdigit():
-            continue
-        try:
-            cmdline = (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode()
-            ppid = int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1])
-        except (OSError, ValueError, IndexError):
-            continue
-        if ppid == os.getpid() and ("meshcat.servers.zmqserver" in cmdline or "meshcat-server" in cmdline):
-            found.append(int(entry.name))
-    return found
 
 
 @pytest.fixture(scope="module")
@@ -73,7 +57,7 @@ def test_a_visualizer_leaves_no_server_even_when_its_block_fails():
             assert server.poll() is None
             raise RuntimeError("drawing failed")
     assert server.poll() is not None
-    assert meshcat_servers_of_this_process() == []
+    assert live_servers() == []
 
 
 def _pour_args(*argv: str) -> argparse.Namespace:
@@ -141,8 +125,27 @@ def test_importing_the_package_and_building_the_pour_parser_loads_no_heavy_modul
     assert out.strip() == "[]"
 
 
+def test_the_committed_notebook_leaves_the_scene_out_and_stays_small():
+    """Notebook 07 is committed executed with APBI_LITE_INLINE_SCENE=0 (see scene.notebook_html)."""
+    path = Path(__file__).resolve().parents[1] / "notebooks" / "07_arm_pour.ipynb"
+    if not path.exists():
+        pytest.skip("notebook 07 not found next to the tests")
+    assert path.stat().st_size < 1_000_000
+    assert "MeshCat.Viewer" not in path.read_text()
+
+
+def test_the_notebook_embeds_the_page_unless_told_not_to(monkeypatch):
+    from apbi_lite.robot.scene import INLINE_SCENE_VARIABLE, notebook_html
+
+    page = '<html><body>"scene" & more</body></html>'
+    monkeypatch.delenv(INLINE_SCENE_VARIABLE, raising=False)
+    assert 'srcdoc="<html><body>&quot;scene&quot; &amp; more</body></html>"' in notebook_html(page)
+    monkeypatch.setenv(INLINE_SCENE_VARIABLE, "0")
+    assert "srcdoc" not in notebook_html(page) and "apbi-lite pour" in notebook_html(page)
+
+
 def test_no_meshcat_server_outlives_the_tests():
-    assert meshcat_servers_of_this_process() == []
+    assert live_servers() == []
 
 
 # --- the page in a real browser -------------------------------------------------------

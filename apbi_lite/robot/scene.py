@@ -12,8 +12,9 @@ from __future__ import annotations
 
 import contextlib
 import io
-import math
+import os
 from collections.abc import Iterator
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -34,6 +35,22 @@ TABLE_SIZE = (1.1, 1.3, 0.04)
 TABLE_CENTRE = (0.45, 0.0)
 HIDDEN = 1e-4  # meshcat cannot hide by animation: shrink to (almost) nothing instead
 SENSOR_COLOURS = (0xD62728, 0x1F77B4, 0x2CA02C, 0x9467BD)  # main (the demonstrator), observers 1-3
+
+
+def live_servers() -> list[int]:
+    """pids of meshcat server processes started by this process and still running."""
+    found = []
+    for entry in Path("/proc").iterdir() if Path("/proc").is_dir() else ():
+        if not entry.name.isdigit():
+            continue
+        try:
+            cmdline = (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+            parent = int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1])
+        except (OSError, ValueError, IndexError):
+            continue  # gone meanwhile, or not ours to read
+        if parent == os.getpid() and ("meshcat.servers.zmqserver" in cmdline or "meshcat-server" in cmdline):
+            found.append(int(entry.name))
+    return found
 
 
 @contextlib.contextmanager
@@ -230,6 +247,23 @@ def pour_page(trajectory: PourTrajectory, task: "Task") -> str:
     with visualizer() as vis:
         draw_pour(vis, trajectory, task)
         return vis.static_html()
+
+
+INLINE_SCENE_VARIABLE = "APBI_LITE_INLINE_SCENE"
+
+
+def notebook_html(page: str, height: int = 480) -> str:
+    """What notebook 07 displays for the static page ``page``: the page itself in an
+    iframe (:func:`embed`), which survives nbconvert's HTML export and plays offline,
+    unless the environment variable ``APBI_LITE_INLINE_SCENE`` is ``0``, when a short
+    note stands in for it. The page is about 1.3 MB: set the variable to 0 when executing
+    the notebook in place for committing (committed notebooks stay under 1 MB); the book,
+    built with the variable unset, carries the animation."""
+    if os.environ.get(INLINE_SCENE_VARIABLE) == "0":
+        return (f"<p><em>The 3-D animation ({len(page.encode()) / 1e6:.1f} MB) is left out of this copy "
+                f"({INLINE_SCENE_VARIABLE}=0). Run the notebook to see it here, or write it to a file with "
+                "<code>apbi-lite pour --out pour.html</code> and open that in a browser.</em></p>")
+    return embed(page, height)
 
 
 def embed(html: str, height: int = 480) -> str:
