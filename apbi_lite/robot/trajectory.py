@@ -33,8 +33,6 @@ import numpy as np
 
 from apbi_lite.errors import InputError
 from apbi_lite.robot.kinematics import (
-    POSITION_TOLERANCE,
-    ROTATION_TOLERANCE,
     inverse_kinematics,
     link_poses,
     on_one_torch_thread,
