@@ -143,7 +143,11 @@ def axis_objectives(task: Task, reading: Reading = DEFAULT,
 def closed_form(task: Task, reading: Reading = DEFAULT,
                 density: float | Sequence[float] | None = None) -> np.ndarray:
     """The continuous optimum per axis (mm): where APBI's pick converges as samples grow
-    dense (``density=None``), or the optimum of the objective at a finite density."""
+    dense (``density=None``), or the optimum of the objective at a finite density.
+
+    Where two modes are equally high (the max reading of Table 1's z: observers 1 and 2
+    mirror each other about the main sensor), the first is returned; sampled runs then
+    split between them. ``apbi_lite.survey.optimum_ties`` finds such ties."""
     picks = []
     for mixtures in axis_objectives(task, reading, density):
         modes = [mix.mode() for mix in mixtures]
