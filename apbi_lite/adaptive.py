@@ -64,7 +64,8 @@ from .algorithm import SensorGaussians
 from .errors import InputError
 from .readings import DEFAULT, Reading
 from .references import Mixture, axis_objectives, closed_form
-from .solver import Solution, check_seed
+from .sampling import check_sample_count, check_seed, seed_list, uniform_samples
+from .solver import Solution
 from .study_engine import CountStats, Study
 from .task import Task, paper_task, task_from_dict
 
@@ -430,27 +431,6 @@ def check_scheme(scheme) -> str:
     return scheme
 
 
-def check_budget(budget) -> int:
-    """A budget is a whole number of evaluations per horizon, at least 1."""
-    if isinstance(budget, bool) or not isinstance(budget, (int, np.integer)):
-        raise InputError("budget", f"must be a whole number of evaluations, got {budget!r}")
-    if budget < 1:
-        raise InputError("budget", f"must be at least 1, got {budget}")
-    return int(budget)
-
-
-def seed_list(seeds: int | Iterable[int]) -> np.ndarray:
-    """Seeds as the study takes them: a count K for 0..K-1, or the seeds themselves."""
-    if isinstance(seeds, (int, np.integer)) and not isinstance(seeds, bool):
-        if seeds < 1:
-            raise InputError("seeds", f"must be at least 1, got {seeds}")
-        return np.arange(int(seeds))
-    out = np.array([check_seed(s) for s in seeds], dtype=np.int64)
-    if out.size == 0:
-        raise InputError("seeds", "needs at least one seed")
-    return out
-
-
 def seed_uniforms(seeds: Iterable[int], n_axes: int, budget: int) -> np.ndarray:
     """Every random number the searches use: (seeds, axes, budget, 2), seed s's rows
     from ``default_rng(s)`` alone."""
@@ -487,7 +467,7 @@ def run(task: Task | None = None, scheme: str = DEFAULT_SCHEME, budget: int = DE
     """Run ``scheme`` with ``budget`` evaluations per axis for every seed (vectorised
     over seeds; a seed's result is the same whichever seeds run beside it)."""
     task = task or paper_task()
-    scheme, budget, seeds_ = check_scheme(scheme), check_budget(budget), seed_list(seeds)
+    scheme, budget, seeds_ = check_scheme(scheme), check_sample_count(budget, "budget"), seed_list(seeds)
     problems = axis_problems(task, reading)
     search = SCHEME_INFO[scheme].search
     parts: list[list[Trace]] = [[] for _ in problems]
@@ -517,16 +497,16 @@ def solve_adaptive(task: Task | None = None, scheme: str = DEFAULT_SCHEME, budge
     result = run(task, scheme, budget, [seed], reading)
     return Solution(
         task, dict(zip(task.axes, map(float, result.picks[0]))), "adaptive", reading, n_samples=result.budget,
-        seed=seed,
+        seed=seed, scheme=scheme,
         samples={a: t.points[0].copy() for a, t in zip(task.axes, result.traces)},
         values={a: np.exp(t.log_values[0]) for a, t in zip(task.axes, result.traces)},
     )
 
 
 def _study(task: Task, reading: Reading, seeds_: np.ndarray, optimum: np.ndarray,
-           picks: dict[int, np.ndarray]) -> Study:
+           picks: dict[int, np.ndarray], method: str, scheme: str | None = None) -> Study:
     rows = [CountStats(n, p, p - optimum, optimum.copy(), 0.0) for n, p in sorted(picks.items())]
-    return Study(task, reading, seeds_, optimum, rows)
+    return Study(task, reading, seeds_, optimum, rows, method=method, scheme=scheme)
 
 
 def study_adaptive(task: Task | None = None, budgets: Iterable[int] = (DEFAULT_BUDGET,),
@@ -538,12 +518,13 @@ def study_adaptive(task: Task | None = None, budgets: Iterable[int] = (DEFAULT_B
     row's ``target`` is that optimum and its ``drift_mm`` is 0."""
     task = task or paper_task()
     scheme = check_scheme(scheme)
-    counts = sorted({check_budget(b) for b in budgets})
+    counts = sorted({check_sample_count(b, "budget") for b in budgets})
     if not counts:
         raise InputError("budget", "needs at least one budget")
     seeds_ = seed_list(seeds)
     optimum = closed_form(task, reading)
-    return _study(task, reading, seeds_, optimum, {b: run(task, scheme, b, seeds_, reading).picks for b in counts})
+    return _study(task, reading, seeds_, optimum, {b: run(task, scheme, b, seeds_, reading).picks for b in counts},
+                  "adaptive", scheme)
 
 
 # --------------------------------------------------------------------------- uniform, same objective
@@ -553,8 +534,6 @@ def uniform_limit_picks(task: Task, n_max: int, seeds: int | Iterable[int], read
     the reading's rounding and shared set, nested in n) but scored with the
     continuous-limit value function like the adaptive schemes: (seeds, n_max, axes), the
     pick of each seed's first n samples at [:, n - 1]."""
-    from .sampling import check_sample_count, uniform_samples
-
     n_max, seeds_ = check_sample_count(n_max), seed_list(seeds)
     problems = axis_problems(task, reading)
     blocks = []
@@ -577,7 +556,6 @@ def uniform_limit_picks(task: Task, n_max: int, seeds: int | Iterable[int], read
 def study_uniform_limit(task: Task | None = None, samples: Iterable[int] = (DEFAULT_BUDGET,),
                         seeds: int | Iterable[int] = 1000, reading: Reading = DEFAULT) -> Study:
     """The uniform baseline on the adaptive schemes' objective, as a :class:`Study`."""
-    from .sampling import check_sample_count
 
     task = task or paper_task()
     counts = sorted({check_sample_count(n) for n in samples})
@@ -585,7 +563,8 @@ def study_uniform_limit(task: Task | None = None, samples: Iterable[int] = (DEFA
         raise InputError("samples", "needs at least one sample count")
     seeds_ = seed_list(seeds)
     picks = uniform_limit_picks(task, counts[-1], seeds_, reading)
-    return _study(task, reading, seeds_, closed_form(task, reading), {n: picks[:, n - 1] for n in counts})
+    return _study(task, reading, seeds_, closed_form(task, reading), {n: picks[:, n - 1] for n in counts},
+                  "uniform (scored on the limit objective)")
 
 
 def within_every_axis(errors: np.ndarray, mm: float = 1.0) -> np.ndarray | float:

@@ -8,8 +8,10 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 
+from .adaptive import DEFAULT_BUDGET, DEFAULT_SCHEME, SCHEMES
 from .errors import InputError
 from .readings import DEFAULT, OPTIONS, Reading
 from .solver import METHODS, solve
@@ -53,12 +55,14 @@ def _reading(args) -> Reading:
 
 def _run_solve(args) -> int:
     result = solve(_task(args), n_samples=args.samples, seed=args.seed, method=args.method,
-                   reading=_reading(args), step=args.step)
+                   reading=_reading(args), step=args.step, scheme=args.scheme, budget=args.budget)
     if args.json:
         print(json.dumps(result.to_dict()))
         return 0
     how = {"uniform": f"{args.samples} uniform samples, seed {args.seed}", "dense": f"a {args.step:g} mm grid",
-           "closed-form": "the closed-form continuous optimum"}[args.method]
+           "closed-form": "the closed-form continuous optimum",
+           "adaptive": f"{args.budget} evaluations per axis placed by the {args.scheme} scheme, seed {args.seed}",
+           }[args.method]
     print(f"APBI policy from {how}")
     print(f"reading: {result.reading.label()}")
     for axis, mm in result.policy.items():
@@ -67,7 +71,9 @@ def _run_solve(args) -> int:
 
 
 def _run_study(args) -> int:
-    result = study(_task(args), samples=args.samples, seeds=args.seeds, reading=_reading(args))
+    counts = args.budget if args.method == "adaptive" else args.samples
+    result = study(_task(args), samples=counts, seeds=args.seeds, reading=_reading(args), method=args.method,
+                   scheme=args.scheme)
     if args.plot:
         from .files import write_atomic
         from .study_plots import convergence_figure, png_bytes
@@ -84,6 +90,14 @@ def _run_study(args) -> int:
     return 0
 
 
+def _add_adaptive(p: argparse.ArgumentParser, budget_type) -> None:
+    group = p.add_argument_group("adaptive sampling (--method adaptive; see apbi_lite.adaptive)")
+    group.add_argument("--scheme", choices=SCHEMES, default=DEFAULT_SCHEME, help=f"default: {DEFAULT_SCHEME}")
+    many = budget_type is not int
+    group.add_argument("--budget", type=budget_type, default=[DEFAULT_BUDGET] if many else DEFAULT_BUDGET,
+                       help=f"evaluations per axis{', comma-separated' if many else ''} (default {DEFAULT_BUDGET})")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="apbi-lite", description="Adaptive Point-Based Value Iteration (APBI): the paper's model, "
                      "its sample-count study and the arm's pour.")
@@ -95,6 +109,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--method", choices=METHODS, default="uniform", help="default: uniform")
     p.add_argument("--step", type=float, default=1.0, help="grid step in mm for --method dense (default 1)")
+    _add_adaptive(p, budget_type=int)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=_run_solve)
 
@@ -103,6 +118,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--samples", type=_sample_counts, default=list(TABLE2_SAMPLES),
                    help="comma-separated sample counts (default: Table 2's)")
     p.add_argument("--seeds", type=int, default=1000, help="number of seeds, 0..K-1 (default 1000)")
+    p.add_argument("--method", choices=("uniform", "adaptive"), default="uniform", help="default: uniform")
+    _add_adaptive(p, budget_type=_sample_counts)
     out = p.add_mutually_exclusive_group()
     out.add_argument("--json", action="store_true", help="print a JSON list, one object per sample count")
     out.add_argument("--csv", action="store_true", help="print CSV")
@@ -122,6 +139,9 @@ def main(argv: list[str] | None = None) -> int:
     except InputError as exc:
         print(f"apbi-lite: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader left (| head): not an error of ours
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":

@@ -70,10 +70,29 @@ def round_to_mm(u: np.ndarray, bounds: np.ndarray) -> np.ndarray:
     return np.clip(np.floor(u + 0.5), lo.reshape(shape), hi.reshape(shape))
 
 
-def check_sample_count(n) -> int:
-    """A sample count must be a whole number of at least 1."""
+def check_sample_count(n, field: str = "samples") -> int:
+    """A count of samples (or of evaluations: ``field``) is a whole number of at least 1."""
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
-        raise InputError("samples", f"must be a whole number, got {n!r}")
+        raise InputError(field, f"must be a whole number, got {n!r}")
     if n < 1:
-        raise InputError("samples", f"must be at least 1, got {n}")
+        raise InputError(field, f"must be at least 1, got {n}")
     return int(n)
+
+
+def check_seed(seed) -> int:
+    """A seed is a whole number >= 0 (what ``numpy.random.default_rng`` takes)."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InputError("seed", f"must be a whole number >= 0, got {seed!r}")
+    return int(seed)
+
+
+def seed_list(seeds: int | Iterable[int]) -> np.ndarray:
+    """Seeds as a study takes them: a count K for 0..K-1, or the seeds themselves."""
+    if isinstance(seeds, (int, np.integer)) and not isinstance(seeds, bool):
+        if seeds < 1:
+            raise InputError("seeds", f"must be at least 1, got {seeds}")
+        return np.arange(int(seeds))
+    out = np.array([check_seed(s) for s in seeds], dtype=np.int64)
+    if out.size == 0:
+        raise InputError("seeds", "needs at least one seed")
+    return out

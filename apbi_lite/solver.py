@@ -2,7 +2,8 @@
 
 Methods: ``"uniform"``, APBI on uniformly drawn samples as the paper runs it (section
 4.3); ``"dense"``, APBI on a grid (the paper's "fine discretization"); ``"closed-form"``,
-the continuous optimum the sampled algorithm converges to. All return a
+the continuous optimum the sampled algorithm converges to; ``"adaptive"``, a fixed budget
+of evaluations per axis placed by an adaptive scheme (:mod:`apbi_lite.adaptive`). All return a
 :class:`Solution` whose ``policy`` maps each axis to millimetres.
 """
 
@@ -17,10 +18,10 @@ from .algorithm import apbi
 from .errors import InputError
 from .readings import DEFAULT, Reading
 from .references import closed_form, dense_grid
-from .sampling import check_sample_count, uniform_samples
+from .sampling import check_sample_count, check_seed, uniform_samples
 from .task import Task, paper_task
 
-METHODS = ("uniform", "dense", "closed-form")
+METHODS = ("uniform", "dense", "closed-form", "adaptive")
 
 
 @dataclass(frozen=True)
@@ -32,8 +33,9 @@ class Solution:
     policy: dict[str, float]
     method: str
     reading: Reading
-    n_samples: int | None = None
+    n_samples: int | None = None  # the samples drawn, or the adaptive budget per axis
     seed: int | None = None
+    scheme: str | None = None  # the adaptive scheme
     step: float | None = None
     samples: dict[str, np.ndarray] = field(default_factory=dict)
     values: dict[str, np.ndarray] = field(default_factory=dict)
@@ -50,15 +52,18 @@ class Solution:
             "samples": self.n_samples,
             "seed": self.seed,
             "step_mm": self.step,
+            "scheme": self.scheme,
             "reading": self.reading.to_dict(),
         }
 
 
 def solve(task: Task | None = None, n_samples: int = 300, seed: int = 0, method: str = "uniform",
-          reading: Reading = DEFAULT, step: float = 1.0) -> Solution:
+          reading: Reading = DEFAULT, step: float = 1.0, scheme: str | None = None,
+          budget: int | None = None) -> Solution:
     """Find the policy for ``task`` (default: the paper's Table 1) with ``method``.
 
-    ``n_samples`` and ``seed`` apply to uniform sampling, ``step`` (mm) to the grid.
+    ``n_samples`` applies to uniform sampling, ``step`` (mm) to the grid, ``scheme`` and
+    ``budget`` (evaluations per axis) to the adaptive method, ``seed`` to both random ones.
     """
     task = task or paper_task()
     if method == "uniform":
@@ -71,6 +76,10 @@ def solve(task: Task | None = None, n_samples: int = 300, seed: int = 0, method:
     if method == "closed-form":
         optimum = closed_form(task, reading)
         return Solution(task, dict(zip(task.axes, map(float, optimum))), method, reading)
+    if method == "adaptive":
+        from .adaptive import DEFAULT_BUDGET, DEFAULT_SCHEME, solve_adaptive  # lazy: adaptive imports this module
+
+        return solve_adaptive(task, scheme or DEFAULT_SCHEME, DEFAULT_BUDGET if budget is None else budget, seed, reading)
     raise InputError("method", f"unknown method {method!r}; choose from {', '.join(METHODS)}")
 
 
@@ -85,9 +94,3 @@ def _from_picks(task: Task, method: str, reading: Reading, samples, picks, **how
         **how,
     )
 
-
-def check_seed(seed) -> int:
-    """A seed is a whole number >= 0 (what ``numpy.random.default_rng`` takes)."""
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InputError("seed", f"must be a whole number >= 0, got {seed!r}")
-    return int(seed)

@@ -24,8 +24,7 @@ from .algorithm import SensorGaussians, apbi
 from .errors import InputError
 from .readings import DEFAULT, Reading
 from .references import closed_form, sample_density
-from .sampling import check_sample_count, uniform_samples
-from .solver import check_seed
+from .sampling import check_sample_count, seed_list, uniform_samples
 from .task import Task, paper_task
 
 #: The sample counts of Table 2.
@@ -90,6 +89,8 @@ class Study:
     seeds: np.ndarray
     optimum: np.ndarray  # the continuous optimum (axes,)
     rows: list[CountStats]
+    method: str = "uniform"  # or "adaptive": then a row's ``samples`` is its budget per axis
+    scheme: str | None = None  # the adaptive scheme
 
     def row(self, n: int) -> CountStats:
         for r in self.rows:
@@ -111,15 +112,19 @@ class Study:
     def table(self, seed_index: int = 0) -> str:
         """Text shaped like Table 2 (one seed's picks) plus the statistics over seeds."""
         axes = self.task.axes
-        paper = self.task == paper_task() and set(r.samples for r in self.rows) <= set(PAPER_TABLE2)
+        adaptive = self.method == "adaptive"
+        paper = (self.method == "uniform" and self.task == paper_task()
+                 and set(r.samples for r in self.rows) <= set(PAPER_TABLE2))
+        places = 2 if adaptive or self.reading.rounding == "none" else 0
         seed = int(self.seeds[seed_index])
+        title = f"adaptive sampling ({self.scheme}) study" if adaptive else f"APBI {self.method} sample-count study"
         lines = [
-            f"APBI sample-count study: {len(self.seeds)} seeds, reading {self.reading.label()}",
+            f"{title}: {len(self.seeds)} seeds, reading {self.reading.label()}",
             "continuous optimum (closed form): " + "  ".join(f"{a} {v:.2f}" for a, v in zip(axes, self.optimum)) + " mm",
             "",
         ]
-        head = f"{'# of':>7}  {'Output, seed ' + str(seed) + ' (mm)':<{7 * len(axes)}}"
-        sub = f"{'Samples':>7}  " + "".join(f"{a:>7}" for a in axes)
+        head = f"{'' if adaptive else '# of':>7}  {'Output, seed ' + str(seed) + ' (mm)':<{7 * len(axes)}}"
+        sub = f"{'Budget' if adaptive else 'Samples':>7}  " + "".join(f"{a:>7}" for a in axes)
         if paper:
             head += f"  {'Paper (mm)':<{5 * len(axes)}}"
             sub += "  " + "".join(f"{a:>5}" for a in axes)
@@ -127,7 +132,7 @@ class Study:
         sub += f"  {'median':>10}{'p95':>12}  {'1 mm':>6} {'2 mm':>6}  {'(mm)':>5}"
         lines += [head, sub]
         for r in self.rows:
-            line = f"{r.samples:>7}  " + "".join(f"{v:>7.{_places(self.reading)}f}" for v in r.picks[seed_index])
+            line = f"{r.samples:>7}  " + "".join(f"{v:>7.{places}f}" for v in r.picks[seed_index])
             if paper:
                 line += "  " + "".join(f"{v:>5d}" for v in PAPER_TABLE2[r.samples])
             line += f"  {r.median_error_mm:>10.2f}{r.p95_error_mm:>12.2f}  {r.within(1):>6.1%} {r.within(2):>6.1%}  {r.drift_mm:>5.2f}"
@@ -146,30 +151,29 @@ class Study:
         return out.getvalue()
 
 
-def _places(reading: Reading) -> int:
-    return 0 if reading.rounding == "1mm" else 2
-
-
 def study(task: Task | None = None, samples: Iterable[int] = TABLE2_SAMPLES, seeds: int | Iterable[int] = 1000,
-          reading: Reading = DEFAULT) -> Study:
-    """Run APBI for every sample count and seed (``seeds``: a count K for 0..K-1, or a list)."""
+          reading: Reading = DEFAULT, method: str = "uniform", scheme: str | None = None) -> Study:
+    """Run APBI for every sample count and seed (``seeds``: a count K for 0..K-1, or a list).
+
+    With ``method="adaptive"`` the counts are budgets of evaluations per axis for
+    ``scheme`` (:func:`apbi_lite.adaptive.study_adaptive`).
+    """
     task = task or paper_task()
+    if method == "adaptive":
+        from .adaptive import DEFAULT_SCHEME, study_adaptive  # lazy: adaptive imports this module
+
+        return study_adaptive(task, samples, seeds, scheme or DEFAULT_SCHEME, reading)
+    if method != "uniform":
+        raise InputError("method", f"unknown method {method!r}; choose from uniform, adaptive")
     counts = sorted({check_sample_count(n) for n in samples})
     if not counts:
         raise InputError("samples", "needs at least one sample count")
-    if isinstance(seeds, (int, np.integer)) and not isinstance(seeds, bool):
-        if seeds < 1:
-            raise InputError("seeds", f"must be at least 1, got {seeds}")
-        seed_list = np.arange(int(seeds))
-    else:
-        seed_list = np.array([check_seed(s) for s in seeds], dtype=np.int64)
-        if seed_list.size == 0:
-            raise InputError("seeds", "needs at least one seed")
+    seed_values = seed_list(seeds)
     optimum = closed_form(task, reading)
     sensors = SensorGaussians.of(task, reading)
     picks = {n: [] for n in counts}
-    for start in range(0, len(seed_list), SEED_BLOCK):
-        block = uniform_samples(task, counts[-1], seed_list[start:start + SEED_BLOCK], reading)
+    for start in range(0, len(seed_values), SEED_BLOCK):
+        block = uniform_samples(task, counts[-1], seed_values[start:start + SEED_BLOCK], reading)
         for n in counts:
             picks[n].append(apbi(task, [u[:, :n] for u in block], reading, sensors).policy)
     rows = []
@@ -177,4 +181,4 @@ def study(task: Task | None = None, samples: Iterable[int] = TABLE2_SAMPLES, see
         p = np.concatenate(picks[n])
         target = closed_form(task, reading, sample_density(task, n, reading))
         rows.append(CountStats(n, p, p - optimum, target, float(np.linalg.norm(target - optimum))))
-    return Study(task, reading, seed_list, optimum, rows)
+    return Study(task, reading, seed_values, optimum, rows)

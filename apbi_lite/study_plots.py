@@ -34,12 +34,13 @@ def convergence_figure(result: Study):
                       label="5-95% of seeds")
     left.plot(n, np.median(dist, axis=1), "o-", label="median over seeds")
     left.plot(n, [r.drift_mm for r in result.rows], "k--", label="objective's own optimum (drift)")
-    left.set(xlabel="number of samples n", ylabel="distance to the continuous optimum (mm)",
+    count_label = "evaluations per axis (budget)" if result.method == "adaptive" else "number of samples n"
+    left.set(xlabel=count_label, ylabel="distance to the continuous optimum (mm)",
              title=f"APBI pick error, {len(result.seeds)} seeds", xscale="log")
     left.legend()
     for mm, style in ((1, "o-"), (2, "s-")):
         right.plot(n, [100 * r.within(mm) for r in result.rows], style, label=f"every axis within {mm} mm")
-    right.set(xlabel="number of samples n", ylabel="share of seeds (%)", ylim=(0, 100), xscale="log",
+    right.set(xlabel=count_label, ylabel="share of seeds (%)", ylim=(0, 100), xscale="log",
               title="How often the pick is close")
     right.legend()
     for ax in (left, right):

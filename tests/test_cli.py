@@ -63,6 +63,17 @@ def test_study_text_json_and_csv():
     assert run("study", "--seeds", 5, "--samples", "54", "--csv").stdout.count("\n") == 2
 
 
+def test_adaptive_solve_and_study():
+    out = json.loads(run("solve", "--method", "adaptive", "--scheme", "cem", "--budget", 40, "--seed", 2, "--json").stdout)
+    assert out["method"] == "adaptive" and out["scheme"] == "cem" and out["samples"] == 40
+    assert out["policy"] == solve(method="adaptive", scheme="cem", budget=40, seed=2).policy
+    records = json.loads(run("study", "--method", "adaptive", "--budget", "10,30", "--seeds", 50, "--json").stdout)
+    assert [r["samples"] for r in records] == [10, 30]
+    assert {"median_error_mm", "p95_error_mm", "within_1mm", "within_2mm"} <= set(records[0])
+    assert records[1]["within_1mm"] >= records[0]["within_1mm"]
+    assert "Budget" in run("study", "--method", "adaptive", "--seeds", 20).stdout
+
+
 def test_study_writes_the_plot(tmp_path):
     png = tmp_path / "out" / "c.png"
     assert run("study", "--seeds", 10, "--plot", png).returncode == 0
@@ -136,6 +147,10 @@ def test_bad_task_file(tmp_path, case):
     (["study", "--samples", "20,0"], "samples: must be at least 1"),
     (["study", "--seeds", "0"], "seeds: must be at least 1"),
     (["study", "--json", "--csv"], "not allowed with argument"),
+    (["solve", "--method", "adaptive", "--budget", "0"], "budget: must be at least 1, got 0"),
+    (["solve", "--method", "adaptive", "--scheme", "random"], "--scheme: invalid choice: 'random'"),
+    (["study", "--method", "adaptive", "--budget", "30,0"], "budget: must be at least 1"),
+    (["study", "--method", "dense"], "--method: invalid choice: 'dense'"),
     (["fly"], "invalid choice: 'fly'"),
 ])
 def test_bad_command_line(args, expected):
