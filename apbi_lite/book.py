@@ -72,7 +72,8 @@ def execute(nb: nbformat.NotebookNode, cwd: Path, store_widget_state: bool = Fal
     # widget captures (an explorer's figure) into that state and raises KeyError when it is
     # off. The state is dropped below when it is not wanted.
     client = NotebookClient(nb, timeout=TIMEOUT_S, kernel_name=KERNEL, resources={"metadata": {"path": str(cwd)}},
-                            store_widget_state=True, record_timing=False)
+                            store_widget_state=True, record_timing=False,
+                            extra_arguments=["--IPKernelApp.log_level=ERROR"])  # no start-up chatter
     client.execute()
     if not store_widget_state:
         nb.metadata.pop("widgets", None)
