@@ -2,9 +2,11 @@
 
 The convention (section 5.1 leaves it open; this is the one drawn in the scene):
 
-- The world is the robot's base-plate frame, z up, on the table top. The two glasses
-  stand on the table, the target glass at ``Layout.target`` and the full one at
-  ``Layout.source``.
+- The world is the robot's base-plate frame, z up. The arm stands on a pedestal beside
+  the table, whose top is ``Layout.table_height`` (0.25 m) above the base plate, so the
+  shoulder is 0.1 m above the table: low grasps from a base on the table top itself
+  left joint 6 at its stop. The two glasses stand on the table, the target glass at
+  ``Layout.target`` and the full one at ``Layout.source``.
 - The policy (x, y, z) in mm is the position of the pouring glass's **lip** (the rim
   point the water leaves from) in the **policy frame**: world-aligned axes, origin at
   the corner (smallest x, smallest y) of the square the target glass's footprint fills,
@@ -56,7 +58,7 @@ class Layout:
 
     target: tuple[float, float] = (0.55, 0.10)
     source: tuple[float, float] = (0.55, -0.20)
-    table_height: float = 0.0
+    table_height: float = 0.25
     pour_toward: int = -1
     hold_tilt_deg: float = 115.0
     reach_back: float = 0.10  # how far back along the approach the hand starts and ends
@@ -247,7 +249,7 @@ def _describe(pose: np.ndarray) -> str:
 
 
 @on_one_torch_thread
-def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: int = 12, seed: int = 0) -> PourTrajectory:
+def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: int = 6, seed: int = 0) -> PourTrajectory:
     """Solve the whole pour for ``policy`` (lip position in mm, policy frame).
 
     Raises :class:`UnreachablePoseError` if the pour pose itself, or any waypoint on every
@@ -299,8 +301,9 @@ def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: in
 
 def _track(targets: np.ndarray, starts: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
     """Track ``targets`` (n, 4, 4) from up to ``starts`` different solutions of the first
-    one, each waypoint warm-started from the previous two (extrapolated). A track stops at the first waypoint
-    it misses (1 mm, 1 degree) or reaches only by a joint step over 5 degrees. Returns the
+    one, each waypoint warm-started from the previous two (extrapolated), and once more from
+    the previous one with more iterations if that fails. A track stops at the first
+    waypoint it misses (1 mm, 1 degree) or reaches only by a joint step over 5 degrees. Returns the
     joint angles (k, n, 7) of the k tracks (NaN past where each stopped) and how many
     waypoints (k,) each got through."""
     rng = np.random.default_rng(seed)
@@ -320,7 +323,12 @@ def _track(targets: np.ndarray, starts: int, seed: int) -> tuple[np.ndarray, np.
         previous = tracks[alive, i - 1]
         guess = previous if i == 1 else 2 * previous - tracks[alive, i - 2]  # carry on at the last step's pace
         q, converged = inverse_kinematics(np.broadcast_to(target, (alive.size, 4, 4)), guess, restarts=1, rounds=1)
-        tracks[alive, i] = q
         smooth = np.max(np.abs(q - previous), axis=1) <= MAX_JOINT_STEP
+        stuck = ~(converged & smooth)
+        if stuck.any():  # a second, longer try from where the track stands
+            q[stuck], converged[stuck] = inverse_kinematics(np.broadcast_to(target, (int(stuck.sum()), 4, 4)),
+                                                            previous[stuck], restarts=1, rounds=1, max_iterations=60)
+            smooth = np.max(np.abs(q - previous), axis=1) <= MAX_JOINT_STEP
+        tracks[alive, i] = q
         reached[alive[converged & smooth]] = i + 1
     return tracks, reached
