@@ -52,7 +52,7 @@ def landing_figure(pours: dict[str, PourTrajectory], task: "Task") -> "Figure":
     import matplotlib.pyplot as plt
     from matplotlib.patches import Circle, Rectangle
 
-    fig, (top, side) = plt.subplots(1, 2, figsize=(12, 5.2), constrained_layout=True)
+    fig, (top, side) = plt.subplots(1, 2, figsize=(14, 5.2), constrained_layout=True)
     centre = GLASS_RADIUS * 1000.0
     top.add_patch(Circle((centre, centre), GLASS_RADIUS * 1000, fc="0.93", ec="0.5", label="target glass (rim)"))
     top.add_patch(Circle((centre, centre), INNER_RADIUS * 1000, fc="white", ec="tab:cyan", ls="--",
@@ -84,5 +84,5 @@ def landing_figure(pours: dict[str, PourTrajectory], task: "Task") -> "Figure":
             xlim=(-10, 110), ylim=(-10, 95), aspect="equal")
     side.set(xlabel="policy x (mm)", ylabel="policy z (mm): height above the rim", xlim=(-10, 95), ylim=(-30, 60),
              title="Side view: the streams, rim at z = 0", aspect="equal")
-    top.legend(fontsize=7, loc="upper right")
+    top.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig

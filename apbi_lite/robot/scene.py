@@ -31,8 +31,9 @@ if TYPE_CHECKING:
 
 FPS = 30
 FILL = 0.8  # the full glass's water, as a fraction of its height
-TABLE_SIZE = (1.1, 1.3, 0.04)
-TABLE_CENTRE = (0.45, 0.0)
+TABLE_SIZE = (0.8, 1.2, 0.04)  # the table stands in front of the arm's pedestal
+TABLE_CENTRE = (0.6, 0.0)
+TABLE_HEIGHT_ABOVE_FLOOR = 0.75
 HIDDEN = 1e-4  # meshcat cannot hide by animation: shrink to (almost) nothing instead
 SENSOR_COLOURS = (0xD62728, 0x1F77B4, 0x2CA02C, 0x9467BD)  # main (the demonstrator), observers 1-3
 
@@ -115,6 +116,23 @@ def _add_robot(vis: "meshcat.Visualizer") -> list[str]:
     return links
 
 
+def _add_furniture(vis: "meshcat.Visualizer", table_top: float) -> None:
+    """The table (top at ``table_top``, with legs) and the pedestal under the arm's base."""
+    import meshcat.geometry as g
+
+    wood, steel = g.MeshLambertMaterial(color=0xB08A5A), g.MeshLambertMaterial(color=0x5A5E66)
+    floor = table_top - TABLE_HEIGHT_ABOVE_FLOOR
+    vis["table"]["top"].set_object(g.Box(list(TABLE_SIZE)), wood)
+    vis["table"]["top"].set_transform(_translation([*TABLE_CENTRE, table_top - TABLE_SIZE[2] / 2]))
+    leg = TABLE_HEIGHT_ABOVE_FLOOR - TABLE_SIZE[2]
+    for i, (sx, sy) in enumerate(((-1, -1), (-1, 1), (1, -1), (1, 1))):
+        corner = [TABLE_CENTRE[0] + sx * (TABLE_SIZE[0] / 2 - 0.04), TABLE_CENTRE[1] + sy * (TABLE_SIZE[1] / 2 - 0.04)]
+        vis["table"][f"leg{i}"].set_object(g.Box([0.04, 0.04, leg]), wood)
+        vis["table"][f"leg{i}"].set_transform(_translation([*corner, floor + leg / 2]))
+    vis["pedestal"].set_object(g.Box([0.3, 0.3, -floor]), steel)
+    vis["pedestal"].set_transform(_translation([0.0, 0.0, floor / 2]))
+
+
 def _add_glass(vis: "meshcat.Visualizer", name: str, fill: float) -> None:
     """A glass (frame at mid-height on its axis) with a water column whose height is the
     ``level`` node's z scale: 1 = ``FILL`` of the glass."""
@@ -186,7 +204,7 @@ def _set_camera(vis: "meshcat.Visualizer", scene: "meshcat.Visualizer", look_at:
     the origin, so the scene is shifted to put ``look_at`` there."""
     scene.set_transform(_translation(-look_at))
     # the camera's position is in three.js' y-up frame: world (x, y, z) is (x, z, -y) there
-    vis["/Cameras/default/rotated/<object>"].set_property("position", [0.3, 0.2, -0.5])
+    vis["/Cameras/default/rotated/<object>"].set_property("position", [0.25, 0.22, -0.62])
     for hidden in ("/Axes", "/Grid"):
         vis[hidden].set_property("visible", False)
     vis["/Background"].set_property("top_color", [0.97, 0.97, 0.98])
@@ -201,8 +219,7 @@ def draw_pour(vis: "meshcat.Visualizer", trajectory: PourTrajectory, task: "Task
 
     layout, waypoints = trajectory.layout, trajectory.waypoints
     scene = vis["pour"]
-    scene["table"].set_object(g.Box(list(TABLE_SIZE)), g.MeshLambertMaterial(color=0xB08A5A))
-    scene["table"].set_transform(_translation([*TABLE_CENTRE, layout.table_height - TABLE_SIZE[2] / 2]))
+    _add_furniture(scene, layout.table_height)
     links = _add_robot(scene)
     _add_glass(scene, "source", 1.0)
     _add_glass(scene, "target", 0.0)
@@ -211,7 +228,7 @@ def draw_pour(vis: "meshcat.Visualizer", trajectory: PourTrajectory, task: "Task
     _add_sensors(scene, task, origin)
     _add_policy_frame(scene, task, origin, layout.lip_target(trajectory.policy))
     puddle = _add_stream(scene, trajectory)
-    _set_camera(vis, scene, np.array([0.5, 0.0, 0.18]))
+    _set_camera(vis, scene, np.array([0.5, 0.0, layout.table_height + 0.18]))
 
     poses = link_poses(trajectory.q, waypoints.closures)
     # the glass sits at the grasp point, pushed out along the approach while the hand is backed off
