@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import html
+import os
 import re
 import shutil
 import sys
@@ -25,6 +26,9 @@ import nbformat
 #: The Jupyter kernel the notebooks run in (make installs it into .venv).
 KERNEL = "python3"
 TIMEOUT_S = 300
+#: What a kernel sees when it executes a notebook to be committed: notebook 07 then leaves
+#: its 1.3 MB 3-D scene out (the book's pages keep it).
+COMMITTED_ENV = {"APBI_LITE_INLINE_SCENE": "0"}
 #: The book's page template (JupyterLab's export plus navigation), shipped as package data.
 TEMPLATE_DIR = Path(__file__).parent / "data" / "book_template"
 #: Where ``npm ci --prefix book-assets`` puts MathJax, the widget renderer and require.js.
@@ -64,8 +68,10 @@ def notebook_paths(folder: str | Path) -> list[Path]:
     return paths
 
 
-def execute(nb: nbformat.NotebookNode, cwd: Path, store_widget_state: bool = False) -> nbformat.NotebookNode:
-    """Run every cell in a fresh kernel; a failing cell raises (and fails the build)."""
+def execute(nb: nbformat.NotebookNode, cwd: Path, store_widget_state: bool = False,
+            env: dict[str, str] | None = None) -> nbformat.NotebookNode:
+    """Run every cell in a fresh kernel (its environment ours, updated with ``env``); a
+    failing cell raises (and fails the build)."""
     from nbclient import NotebookClient
 
     # nbclient always records widget state: its Output-widget mimic writes what an Output
@@ -74,7 +80,7 @@ def execute(nb: nbformat.NotebookNode, cwd: Path, store_widget_state: bool = Fal
     client = NotebookClient(nb, timeout=TIMEOUT_S, kernel_name=KERNEL, resources={"metadata": {"path": str(cwd)}},
                             store_widget_state=True, record_timing=False,
                             extra_arguments=["--IPKernelApp.log_level=ERROR"])  # no start-up chatter
-    client.execute()
+    client.execute(env={**os.environ, **(env or {})})
     if not store_widget_state:
         nb.metadata.pop("widgets", None)
     return nb
@@ -94,7 +100,7 @@ def execute_in_place(paths: list[Path]) -> None:
     for path in paths:
         start = time.perf_counter()
         print(f"executing {path} ...", end=" ", flush=True)
-        nb = execute(nbformat.read(path, as_version=4), path.parent)
+        nb = execute(nbformat.read(path, as_version=4), path.parent, env=COMMITTED_ENV)
         nbformat.write(nb, path)
         print(f"{time.perf_counter() - start:.1f} s, {path.stat().st_size / 1024:.0f} KiB", flush=True)
 
