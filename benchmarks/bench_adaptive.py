@@ -18,20 +18,12 @@ import numpy as np
 from apbi_lite import solve, study
 from apbi_lite import adaptive as A
 
+from benchmarks.timing import best_of
+
 SEEDS = 1000
 BUDGETS = (5, 10, 15, 20, 25, 30, 40, 50, 60, 80, 100, 150, 200, 300)
 PAPER_COUNTS = (20, 30, 40, 54, 60, 80, 100, 150, 200, 250, 300, 400, 500, 600, 800, 1000)
 HARD = ("paper", "two-peak", "edge")  # the tasks the issue's figure is stated for
-
-
-def best_of(fn, repeat: int = 5) -> float:
-    """The fastest of ``repeat`` runs, in seconds (the least disturbed by other load)."""
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def _n(value, largest) -> str:

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import subprocess
 import sys
-import time
 
 import numpy as np
 
@@ -20,15 +19,7 @@ from apbi_lite.literal import apbi_literal
 from apbi_lite.references import closed_form, dense_grid
 from apbi_lite.sampling import uniform_samples
 
-
-def best_of(fn, repeat: int = 5) -> float:
-    """The fastest of ``repeat`` runs, in seconds (the least disturbed by other load)."""
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
+from benchmarks.timing import best_of
 
 
 def main() -> None:
