@@ -117,7 +117,8 @@ class Study:
                  and set(r.samples for r in self.rows) <= set(PAPER_TABLE2))
         places = 2 if adaptive or self.reading.rounding == "none" else 0
         seed = int(self.seeds[seed_index])
-        title = f"adaptive sampling ({self.scheme}) study" if adaptive else f"APBI {self.method} sample-count study"
+        title = {"uniform": "APBI sample-count study", "adaptive": f"adaptive sampling ({self.scheme}) study"}.get(
+            self.method, f"APBI sample-count study, {self.method}")
         lines = [
             f"{title}: {len(self.seeds)} seeds, reading {self.reading.label()}",
             "continuous optimum (closed form): " + "  ".join(f"{a} {v:.2f}" for a, v in zip(axes, self.optimum)) + " mm",

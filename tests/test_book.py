@@ -1,12 +1,10 @@
 """The static book, built from the notebooks and read in a real browser with no network.
 
-Needs Debian's chromium (``.ci/run`` installs it). Outside CI the browser tests skip,
-saying so, when it is missing; in CI (``CI`` set) they fail instead.
+The ``browser`` fixture (tests/conftest.py) needs Debian's chromium: without it these
+tests skip outside CI, saying so, and fail in CI.
 """
 
 import html
-import os
-import shutil
 from pathlib import Path
 from urllib.parse import unquote, urlparse
 
@@ -16,9 +14,6 @@ import pytest
 from apbi_lite import book
 
 ROOT = Path(__file__).resolve().parents[1]
-CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
-CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync"]
 
 
 @pytest.fixture(scope="session")
@@ -26,20 +21,6 @@ def built_book(tmp_path_factory):
     out = tmp_path_factory.mktemp("book") / "book"
     book.build_book(ROOT / "notebooks", out)
     return out
-
-
-@pytest.fixture(scope="session")
-def browser():
-    if not Path(CHROMIUM).exists():
-        if os.environ.get("CI"):
-            pytest.fail(f"chromium is missing at {CHROMIUM}; CI must install it (apt-get install chromium)")
-        pytest.skip("no chromium on this machine (apt-get install chromium); the browser checks run in CI")
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-        yield browser
-        browser.close()
 
 
 def pages(built_book):

@@ -4,9 +4,7 @@
 import argparse
 import io
 import json
-import os
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -20,9 +18,6 @@ from apbi_lite.robot import plan_pour
 from apbi_lite.robot import command
 from apbi_lite.robot.scene import live_servers, pour_page, visualizer
 
-CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync"]
 JSON_KEYS = {"policy", "waypoints", "max_position_error_mm", "max_rotation_error_deg", "max_joint_step_deg",
              "within_limits", "landing_offset_mm", "lands_in_glass", "html_bytes"}
 
@@ -104,12 +99,6 @@ def test_pour_bad_input_names_the_field(tmp_path, monkeypatch, trajectory):
 def test_the_main_cli_runs_pour(tmp_path, capsys):
     from apbi_lite import cli
 
-    try:
-        cli.build_parser().parse_args(["pour", "--help"])
-    except SystemExit as stop:
-        capsys.readouterr()
-        if stop.code != 0:
-            pytest.skip("apbi_lite.cli has no pour subcommand yet (it calls robot.command.add_parser and run)")
     assert cli.main(["pour", "--json", "--method", "closed-form", "--out", str(tmp_path / "p.html")]) == 0
     assert json.loads(capsys.readouterr().out)["lands_in_glass"] is True
 
@@ -150,60 +139,40 @@ def test_no_meshcat_server_outlives_the_tests():
 
 # --- the page in a real browser -------------------------------------------------------
 
-def _browser():
-    """Headless Chromium through playwright, or skip when there is none, except in CI."""
-    reason = None
-    if not (os.path.exists(CHROMIUM) or shutil.which("chromium")):
-        reason = f"chromium not found at {CHROMIUM}"
-    try:
-        import playwright.sync_api  # noqa: F401
-    except ImportError:
-        reason = "the playwright package is not installed"
-    if reason:
-        if os.environ.get("CI"):
-            pytest.fail(f"{reason}: the browser test must run in CI")
-        pytest.skip(f"{reason} (in CI, where env CI is set, this test fails instead)")
-    from playwright.sync_api import sync_playwright
-
-    return sync_playwright()
-
-
 def _pixels(png: bytes) -> np.ndarray:
     from PIL import Image
 
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=float)
 
 
-def test_the_page_shows_the_arm_and_animates_offline_in_chromium(page):
-    with _browser() as p:
-        browser = p.chromium.launch(executable_path=shutil.which("chromium") or CHROMIUM, args=CHROMIUM_ARGS)
-        try:
-            tab = browser.new_page(viewport={"width": 640, "height": 480})
-            outside = []
+def test_the_page_shows_the_arm_and_animates_offline_in_chromium(page, browser):
+    tab = browser.new_page(viewport={"width": 640, "height": 480})
+    outside = []
 
-            def only_local(route):
-                if route.request.url.startswith(("file:", "data:")):
-                    route.continue_()
-                else:
-                    outside.append(route.request.url)
-                    route.abort()
+    def only_local(route):
+        if route.request.url.startswith(("file:", "data:")):
+            route.continue_()
+        else:
+            outside.append(route.request.url)
+            route.abort()
 
-            tab.route("**/*", only_local)
-            tab.goto(page.as_uri())
-            tab.wait_for_function("() => window.viewer && viewer.animator.actions.length > 0")
-            tab.wait_for_timeout(1200)
-            early = _pixels(tab.screenshot())
-            tab.wait_for_timeout(2500)
-            later = _pixels(tab.screenshot())
-            tab.evaluate("() => { viewer.animator.pause(); }")
-            tab.wait_for_timeout(200)
-            with_arm = _pixels(tab.screenshot())
-            tab.evaluate("() => { viewer.scene_tree.find(['meshcat', 'pour', 'robot']).object.visible = false;"
-                         " viewer.set_dirty && viewer.set_dirty(); }")
-            tab.wait_for_timeout(300)
-            without_arm = _pixels(tab.screenshot())
-        finally:
-            browser.close()
+    try:
+        tab.route("**/*", only_local)
+        tab.goto(page.as_uri())
+        tab.wait_for_function("() => window.viewer && viewer.animator.actions.length > 0")
+        tab.wait_for_timeout(1200)
+        early = _pixels(tab.screenshot())
+        tab.wait_for_timeout(2500)
+        later = _pixels(tab.screenshot())
+        tab.evaluate("() => { viewer.animator.pause(); }")
+        tab.wait_for_timeout(200)
+        with_arm = _pixels(tab.screenshot())
+        tab.evaluate("() => { viewer.scene_tree.find(['meshcat', 'pour', 'robot']).object.visible = false;"
+                     " viewer.set_dirty && viewer.set_dirty(); }")
+        tab.wait_for_timeout(300)
+        without_arm = _pixels(tab.screenshot())
+    finally:
+        tab.close()
     assert outside == []  # nothing was fetched from outside the page
     assert early.std() > 10  # the canvas is not blank
     changed = lambda a, b: float(np.mean(np.abs(a - b).max(axis=2) > 30))  # noqa: E731

@@ -1,0 +1,30 @@
+"""Shared fixtures: one headless Chromium for every browser test of the session.
+
+Playwright's sync API runs one event loop at a time, so the tests share a single
+browser. Without chromium (Debian's package; ``.ci/run`` installs it) the browser tests
+skip outside CI, saying so, and fail in CI (where ``CI`` is set).
+"""
+
+import os
+import shutil
+
+import pytest
+
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+                 "--disable-component-update", "--disable-sync"]
+
+
+@pytest.fixture(scope="session")
+def browser():
+    """A headless Chromium (playwright ``Browser``), closed at the end of the session."""
+    if not os.path.exists(CHROMIUM):
+        if os.environ.get("CI"):
+            pytest.fail(f"chromium is missing at {CHROMIUM}; CI must install it (apt-get install chromium)")
+        pytest.skip("no chromium on this machine (apt-get install chromium); the browser checks run in CI")
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        launched = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        yield launched
+        launched.close()
