@@ -54,7 +54,7 @@ class SensorGaussians:
 
 
 def backup(terms: np.ndarray, reading: Reading = DEFAULT) -> np.ndarray:
-    """Algorithm 4's reduction of R T Z over the next horizon's samples (the last axis)."""
+    """Algorithm 4's reduction of R T Z over the next horizon's samples (the array's last dimension)."""
     if reading.backup == "sum":
         return terms.sum(axis=-1)
     if reading.backup == "mean":
