@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from apbi_lite.robot.kinematics import link_poses, on_one_torch_thread
-from apbi_lite.robot.model import GLASS_HEIGHT, GLASS_LINK, GLASS_RADIUS, fixed_offset, link_shapes
+from apbi_lite.robot.model import FLANGE_LINK, GLASS_HEIGHT, GLASS_LINK, GLASS_RADIUS, fixed_offset, link_shapes
 from apbi_lite.robot.trajectory import PourTrajectory
 from apbi_lite.robot.water import INNER_RADIUS, stream_points, stream_velocity
 
@@ -232,10 +232,9 @@ def draw_pour(vis: "meshcat.Visualizer", trajectory: PourTrajectory, task: "Task
 
     poses = link_poses(trajectory.q, waypoints.closures)
     # the glass sits at the grasp point, pushed out along the approach while the hand is backed off
-    back = np.zeros((len(waypoints.backs), 4, 4))
-    back[:] = np.eye(4)
+    back = np.tile(np.eye(4), (len(waypoints.backs), 1, 1))
     back[:, 2, 3] = waypoints.backs
-    glass = poses["wam_flange"] @ back @ fixed_offset(GLASS_LINK)
+    glass = poses[FLANGE_LINK] @ back @ fixed_offset(GLASS_LINK)
     inside = trajectory.outcome.lands_in_glass
     pour = [i for i, phase in enumerate(waypoints.phases) if phase == "pour"]
     for link in links:

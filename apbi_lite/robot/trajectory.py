@@ -29,7 +29,7 @@ start configurations are tracked as one batch and the smoothest complete track i
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -41,7 +41,9 @@ from apbi_lite.robot.kinematics import (
     pose_errors,
     within_limits,
 )
-from apbi_lite.robot.model import GLASS_HEIGHT, GLASS_LINK, GLASS_RADIUS, JOINT_LIMITS, fixed_offset, grasp_closure
+from apbi_lite.robot.model import (
+    GLASS_HEIGHT, GLASS_LINK, GLASS_RADIUS, JOINT_LIMITS, SHOULDER_LINK, fixed_offset, grasp_closure,
+)
 from apbi_lite.robot.water import Outcome, outcome
 
 MAX_JOINT_STEP = math.radians(5.0)  # between consecutive waypoints
@@ -64,7 +66,7 @@ class Layout:
     reach_back: float = 0.10  # how far back along the approach the hand starts and ends
     clearance: float = 0.02  # glass bottom above the target rim while carried
     linear_step: float = 0.015  # waypoint spacing along straight moves
-    tilt_step_deg: float = 4.0  # waypoint spacing while tilting (the tilt is joint 7 alone)
+    tilt_step_deg: float = 4.0  # waypoint spacing while tilting (mostly joints 5 and 7, with some of 2 and 3)
     linear_speed: float = 0.2  # m/s
     tilt_speed_deg: float = 90.0  # deg/s
     grip_time: float = 0.5
@@ -177,7 +179,7 @@ def plan_waypoints(layout: Layout, lip: np.ndarray) -> Waypoints:
 
 def shoulder_from_world() -> np.ndarray:
     """The 4x4 transform taking world (base-plate) coordinates to DH frame 0."""
-    return np.linalg.inv(fixed_offset("wam_shoulder"))
+    return np.linalg.inv(fixed_offset(SHOULDER_LINK))
 
 
 def flange_targets(layout: Layout, waypoints: Waypoints) -> np.ndarray:
@@ -205,7 +207,6 @@ class PourTrajectory:
     lip: np.ndarray  # world position of the lip while pouring, from the solved joint angles
     glass_axis: np.ndarray  # the glass axis while pouring, from the solved joint angles
     outcome: Outcome
-    starts_tried: int = field(default=0)
 
     @property
     def max_joint_step(self) -> float:
@@ -244,7 +245,7 @@ def check_policy(policy: dict[str, float]) -> dict[str, float]:
 
 
 def _describe(pose: np.ndarray) -> str:
-    world = fixed_offset("wam_shoulder") @ pose
+    world = fixed_offset(SHOULDER_LINK) @ pose
     return "flange at ({:.3f}, {:.3f}, {:.3f}) m in the base frame".format(*world[:3, 3])
 
 
@@ -295,7 +296,6 @@ def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: in
     return PourTrajectory(
         policy=policy, layout=layout, waypoints=waypoints, q=q, position_error=position, rotation_error=rotation,
         lip=lip_reached, glass_axis=axis, outcome=outcome(lip_reached, axis, np.array(layout.target), layout.rim_height),
-        starts_tried=len(tracks),
     )
 
 
