@@ -174,6 +174,26 @@ def belief_update(model: DiscretePOMDP, b: np.ndarray, action: int | str,
     return unnormalised / total
 
 
+def two_state_beliefs(p: float | np.ndarray) -> np.ndarray:
+    """The beliefs (p, 1 - p) of a two-state model, one row per value of ``p``:
+    the points of the simplex, parametrised by the first state's probability."""
+    p = np.atleast_1d(np.asarray(p, dtype=float))
+    return np.stack([p, 1 - p], axis=-1)
+
+
+def follow_history(model: DiscretePOMDP, b: np.ndarray,
+                   history: list[tuple[int | str, int | str]]) -> tuple[np.ndarray, np.ndarray]:
+    """The beliefs along ``history``, a list of (action, observation) pairs, starting
+    from ``b`` (k + 1 rows for k steps), and Pr(o | a, b) of each step's observation
+    from the belief before it (k values)."""
+    beliefs, probabilities = [model.check_beliefs(b)], []
+    for action, observation in history:
+        o = model.observation_index(observation)
+        probabilities.append(observation_probabilities(model, beliefs[-1], action)[o])
+        beliefs.append(belief_update(model, beliefs[-1], action, o))
+    return np.array(beliefs), np.array(probabilities)
+
+
 def value(alphas: np.ndarray, beliefs: np.ndarray) -> np.ndarray | float:
     """The value max_i alphas[i] . b at one belief (a float) or at each row of a stack."""
     values = np.max(np.asarray(beliefs, dtype=float) @ np.asarray(alphas).T, axis=-1)
@@ -257,14 +277,37 @@ def exact_backup(model: DiscretePOMDP, alphas: np.ndarray) -> tuple[np.ndarray, 
     return vectors[kept], actions[kept]
 
 
+def exact_horizons(model: DiscretePOMDP, horizon: int) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Exact value iteration from V_0 = 0, one :func:`exact_backup` per step: for
+    h = 1 .. ``horizon``, the pruned alpha-vectors of V_h with their root actions."""
+    steps, alphas = [], np.zeros((1, len(model.states)))
+    for _ in range(_check_horizon(horizon)):
+        alphas, actions = exact_backup(model, alphas)
+        steps.append((alphas, actions))
+    return steps
+
+
 def exact_value_iteration(model: DiscretePOMDP, horizon: int) -> np.ndarray:
     """The alpha-vectors of the optimal ``horizon``-step value function V_horizon
     (``horizon`` rewards, the last discounted by gamma**(horizon - 1)), pruned.
     Horizon 0 is the zero function."""
-    alphas = np.zeros((1, len(model.states)))
-    for _ in range(_check_horizon(horizon)):
-        alphas, _ = exact_backup(model, alphas)
-    return alphas
+    steps = exact_horizons(model, horizon)
+    return steps[-1][0] if steps else np.zeros((1, len(model.states)))
+
+
+def policy_tree_count(model: DiscretePOMDP, horizon: int) -> int:
+    """How many ``horizon``-step policy trees there are, |A| ** (number of nodes), with
+    a tree branching |O| ways per step: what exact value iteration would face without
+    pruning."""
+    h, n_obs = _check_horizon(horizon), len(model.observations)
+    nodes = h if n_obs == 1 else (n_obs**h - 1) // (n_obs - 1)
+    return len(model.actions) ** nodes
+
+
+def value_gap(exact: np.ndarray, approx: np.ndarray, beliefs: np.ndarray) -> np.ndarray | float:
+    """The exact value minus an approximation's (both alpha-vector sets) at ``beliefs``,
+    rounded at 1e-9 so that float noise cannot print as -0.0000."""
+    return np.round(value(exact, beliefs) - value(approx, beliefs), 9) + 0.0
 
 
 def point_backup(model: DiscretePOMDP, alphas: np.ndarray,

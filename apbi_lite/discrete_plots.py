@@ -1,17 +1,23 @@
 """Drawing and printing for notebook 01 (the POMDP primer): two-state beliefs on the
-simplex, alpha-vectors as lines over b(s_0), and the model's arrays as labelled tables.
-The ideas are in :mod:`apbi_lite.discrete`; this is only how they are shown."""
+simplex, alpha-vectors as lines over b(s_0), the model's arrays, and the tables that
+compare PBVI with exact value iteration. The ideas are in :mod:`apbi_lite.discrete`;
+this is only how they are shown."""
 
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .discrete import DiscretePOMDP, value
+from .discrete import (DiscretePOMDP, expand_beliefs, exact_value_iteration, pbvi, policy_tree_count,
+                       two_state_beliefs, value, value_gap)
 from .errors import InputError
 
 #: One colour per action index, the same in every figure.
 ACTION_COLOURS = ("tab:red", "tab:blue", "tab:green", "tab:purple", "tab:orange")
+#: How many evenly spaced beliefs "everywhere on [0, 1]" means in the tables.
+TABLE_GRID_POINTS = 1001
+#: How many the curves are drawn with.
+CURVE_GRID_POINTS = 401
 
 
 def _require_two_states(model: DiscretePOMDP) -> None:
@@ -71,8 +77,8 @@ def plot_alpha_vectors(ax: plt.Axes, model: DiscretePOMDP, alphas: np.ndarray, a
     """Each alpha-vector as the line alpha . b over b(s_0) in [0, 1], coloured by its
     first action; the value (their upper surface) in black."""
     _require_two_states(model)
-    p = np.linspace(0, 1, 401)
-    beliefs = np.stack([p, 1 - p], axis=1)
+    p = np.linspace(0, 1, CURVE_GRID_POINTS)
+    beliefs = two_state_beliefs(p)
     for alpha, a in zip(alphas, actions):
         ax.plot(p, beliefs @ alpha, color=ACTION_COLOURS[a], lw=1, alpha=0.7)
     ax.plot(p, value(alphas, beliefs), color="black", lw=2.5)
@@ -88,8 +94,8 @@ def plot_point_based(ax: plt.Axes, model: DiscretePOMDP, exact: np.ndarray, poin
     """The exact value, PBVI's value from ``beliefs`` and the beliefs themselves, marked
     on PBVI's value: where the two curves part, the belief set was too thin."""
     _require_two_states(model)
-    p = np.linspace(0, 1, 401)
-    grid = np.stack([p, 1 - p], axis=1)
+    p = np.linspace(0, 1, CURVE_GRID_POINTS)
+    grid = two_state_beliefs(p)
     beliefs = np.asarray(beliefs).reshape(-1, 2)
     ax.plot(p, value(exact, grid), color="black", lw=2.5, label="exact value")
     ax.plot(p, value(point_based, grid), color="tab:orange", lw=1.8, ls="--",
@@ -98,3 +104,128 @@ def plot_point_based(ax: plt.Axes, model: DiscretePOMDP, exact: np.ndarray, poin
                label=f"{len(beliefs)} belief points")
     ax.set(xlabel=f"b({model.states[0]})", ylabel="expected discounted reward", title=title)
     ax.grid(alpha=0.3)
+
+
+def _centre(model: DiscretePOMDP) -> np.ndarray:
+    return np.full(len(model.states), 1 / len(model.states))
+
+
+def _belief_text(b: np.ndarray) -> str:
+    return "(" + ", ".join(f"{x:g}" for x in b) + ")"
+
+
+def history_table(model: DiscretePOMDP, history: list[tuple[str, str]], beliefs: np.ndarray,
+                  probabilities: np.ndarray) -> str:
+    """Each step of :func:`apbi_lite.discrete.follow_history`: the action, what was
+    heard, its probability Pr(o | a, b) and the first state's belief afterwards."""
+    first = f"b({model.states[0]})"
+    lines = [f"{'action':>10} {'heard':>10} {'Pr(o | a, b)':>13}   {first}",
+             f"{'':>10} {'':>10} {'':>13}   {beliefs[0][0]:.4f}"]
+    for (action, observation), p_o, b in zip(history, probabilities, beliefs[1:]):
+        lines.append(f"{action:>10} {observation:>10} {p_o:13.4f}   {b[0]:.4f}")
+    return "\n".join(lines)
+
+
+def horizon_table(model: DiscretePOMDP, steps: list[tuple[np.ndarray, np.ndarray]],
+                  b: np.ndarray | None = None) -> str:
+    """Per horizon of :func:`apbi_lite.discrete.exact_horizons`: the vectors kept, the
+    policy trees there would be without pruning, the value at ``b`` (the centre of the
+    simplex by default) and the first action of the vector best there."""
+    b = _centre(model) if b is None else np.asarray(b, dtype=float)
+    lines = [f"h  vectors kept  policy trees (no pruning)  V_h{_belief_text(b)}  best first action there"]
+    for h, (alphas, actions) in enumerate(steps, start=1):
+        best = model.actions[actions[np.argmax(alphas @ b)]]
+        lines.append(f"{h}  {len(alphas):12d}  {policy_tree_count(model, h):25,d}  {value(alphas, b):13.4f}  {best}")
+    return "\n".join(lines)
+
+
+def plot_horizons(model: DiscretePOMDP, steps: list[tuple[np.ndarray, np.ndarray]],
+                  ylim: tuple[float, float] = (-30, 15)) -> plt.Figure:
+    """One panel of :func:`plot_alpha_vectors` per horizon of
+    :func:`apbi_lite.discrete.exact_horizons`, side by side on a shared value axis."""
+    fig, axes = plt.subplots(1, len(steps), figsize=(4 * len(steps), 4), sharey=True, squeeze=False)
+    for h, (ax, (alphas, actions)) in enumerate(zip(axes[0], steps), start=1):
+        plot_alpha_vectors(ax, model, alphas, actions, f"horizon {h}: {len(alphas)} alpha-vectors")
+    axes[0, 0].set_ylim(*ylim)
+    handles, labels = [], []
+    for ax in axes[0]:  # every action that is best somewhere at some horizon, once
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            if label not in labels:
+                handles.append(handle)
+                labels.append(label)
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize="small")
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    return fig
+
+
+def pbvi_grid_table(model: DiscretePOMDP, horizon: int, sizes: list[int]) -> str:
+    """PBVI on ``n`` evenly spaced beliefs, for each n of ``sizes``, against exact value
+    iteration: vectors kept, the gap (exact minus PBVI) at the centre and the largest
+    on [0, 1], and whether PBVI is ever above the exact value."""
+    _require_two_states(model)
+    b0, everywhere = _centre(model), two_state_beliefs(np.linspace(0, 1, TABLE_GRID_POINTS))
+    exact = exact_value_iteration(model, horizon)
+    lines = [f"horizon {horizon}: exact value at {_belief_text(b0)} = {value(exact, b0):.4f}",
+             f" |B|  vectors  gap at {_belief_text(b0)}  largest gap on [0, 1]  PBVI above exact anywhere?"]
+    for n in sizes:
+        approx = pbvi(model, two_state_beliefs(np.linspace(0, 1, n)), horizon)
+        gaps = value_gap(exact, approx, everywhere)
+        lines.append(f"{n:4d}  {len(approx):7d}  {value_gap(exact, approx, b0):17.4f}  {gaps.max():21.4f}"
+                     f"  {'yes' if gaps.min() < 0 else 'no'}")
+    return "\n".join(lines)
+
+
+def pbvi_expansion_table(model: DiscretePOMDP, horizon: int, rounds: int) -> str:
+    """PBVI on the beliefs that 0 .. ``rounds`` rounds of
+    :func:`apbi_lite.discrete.expand_beliefs` reach from the centre: the set's size, the
+    value and gap at the centre, the largest gap on [0, 1], and the points."""
+    _require_two_states(model)
+    b0, everywhere = _centre(model), two_state_beliefs(np.linspace(0, 1, TABLE_GRID_POINTS))
+    exact = exact_value_iteration(model, horizon)
+    lines = [f"rounds  |B|  V_{horizon} at {_belief_text(b0)}  gap there  largest gap on [0, 1]"
+             f"   b({model.states[0]}) of the points"]
+    for k in range(rounds + 1):
+        points = expand_beliefs(model, b0, k)
+        approx = pbvi(model, points, horizon)
+        lines.append(f"{k:6d}  {len(points):3d}  {value(approx, b0):17.4f}  {value_gap(exact, approx, b0):9.4f}"
+                     f"  {value_gap(exact, approx, everywhere).max():21.4f}"
+                     f"   {np.array2string(points[:, 0], precision=3)}")
+    return "\n".join(lines)
+
+
+def gap_intervals(model: DiscretePOMDP, exact: np.ndarray, approx: np.ndarray,
+                  tolerance: float = 1e-6) -> str:
+    """Where on [0, 1] (in b(s_0), to the table grid's 0.001) an approximation is below
+    the exact value by more than ``tolerance``, and where the gap is largest."""
+    _require_two_states(model)
+    p = np.linspace(0, 1, TABLE_GRID_POINTS)
+    gaps = value_gap(exact, approx, two_state_beliefs(p))
+    below = np.flatnonzero(gaps > tolerance)
+    first = f"b({model.states[0]})"
+    if not below.size:
+        return f"no gap larger than {tolerance:g} anywhere on [0, 1]"
+    runs = np.split(below, np.flatnonzero(np.diff(below) > 1) + 1)
+    where = " and ".join(f"[{p[r[0]]:.3f}, {p[r[-1]]:.3f}]" for r in runs)
+    k = int(np.argmax(gaps))
+    return (f"below the exact value by more than {tolerance:g} for {first} in {where};"
+            f" largest gap {gaps[k]:.4f} at {first} = {p[k]:.3f}")
+
+
+def plot_pbvi_comparison(model: DiscretePOMDP, horizon: int, grid_size: int = 3, rounds: int = 3,
+                         ylim: tuple[float, float] = (-10, 15)) -> plt.Figure:
+    """Two panels of :func:`plot_point_based`: PBVI on ``grid_size`` evenly spaced beliefs,
+    and on the beliefs ``rounds`` expansions reach from the centre."""
+    _require_two_states(model)
+    exact = exact_value_iteration(model, horizon)
+    grid = two_state_beliefs(np.linspace(0, 1, grid_size))
+    reached = expand_beliefs(model, _centre(model), rounds)
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), sharey=True)
+    plot_point_based(axes[0], model, exact, pbvi(model, grid, horizon), grid,
+                     f"{grid_size} evenly spaced beliefs, horizon {horizon}")
+    plot_point_based(axes[1], model, exact, pbvi(model, reached, horizon), reached,
+                     f"{len(reached)} beliefs reached from {_belief_text(_centre(model))}, horizon {horizon}")
+    axes[0].set_ylim(*ylim)
+    for ax in axes:
+        ax.legend(loc="lower center", fontsize="small")
+    fig.tight_layout()
+    return fig

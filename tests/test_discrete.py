@@ -24,8 +24,10 @@ that Tiger's symmetry would hide.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pomdp_py
 import pytest
@@ -35,8 +37,10 @@ from pomdp_py.algorithms.value_function import value as belief_tree_value
 from pomdp_py.problems.tiger import tiger_problem as pomdp_py_tiger_example
 from pomdp_py.utils import templates
 
-from apbi_lite.discrete import (DiscretePOMDP, belief_update, exact_backup, exact_value_iteration,
-                                expand_beliefs, observation_probabilities, pbvi, prune, tiger, value)
+from apbi_lite import discrete_plots
+from apbi_lite.discrete import (DiscretePOMDP, belief_update, exact_backup, exact_horizons, exact_value_iteration,
+                                expand_beliefs, follow_history, observation_probabilities, pbvi, policy_tree_count,
+                                prune, tiger, two_state_beliefs, value, value_gap)
 from apbi_lite.errors import InputError
 from apbi_lite.exercises import check_belief_update
 
@@ -129,14 +133,8 @@ HORIZONS = (1, 2, 3, 4)
 SEVERAL = [0.0, 0.1, 0.3, 0.5, 0.62, 0.85, 0.97, 1.0]  # b(tiger-left)
 
 
-def line(p: np.ndarray | list[float]) -> np.ndarray:
-    """Beliefs (p, 1 - p) over Tiger's two states."""
-    p = np.asarray(p, dtype=float)
-    return np.stack([p, 1 - p], axis=-1)
-
-
-GRID_101 = line(np.linspace(0, 1, 101))
-DENSE = line(np.linspace(0, 1, 4001))
+GRID_101 = two_state_beliefs(np.linspace(0, 1, 101))
+DENSE = two_state_beliefs(np.linspace(0, 1, 4001))
 
 
 def random_model(seed: int, n_states: int = 3, n_actions: int = 2, n_observations: int = 2) -> DiscretePOMDP:
@@ -219,7 +217,7 @@ def test_tiger_matches_pomdp_py_example():
 def test_exact_value_iteration_matches_pomdp_py(horizon):
     model, peer = tiger(), pomdp_py_tiger()
     alphas = exact_value_iteration(model, horizon)
-    for b in line(SEVERAL):
+    for b in two_state_beliefs(SEVERAL):
         assert value(alphas, b) == pytest.approx(peer.value(b, horizon), abs=1e-9), b
 
 
@@ -240,7 +238,7 @@ def test_exact_value_iteration_matches_pomdp_py_policy_trees(horizon):
     model, peer = tiger(gamma=1.0), pomdp_py_tiger(gamma=1.0)
     trees = peer.policy_tree_vectors(horizon)
     alphas = exact_value_iteration(model, horizon)
-    assert len(alphas) <= len(trees)
+    assert len(alphas) <= len(trees) == policy_tree_count(model, horizon)
     np.testing.assert_allclose(value(alphas, DENSE), value(trees, DENSE), rtol=0, atol=1e-9)
 
 
@@ -281,7 +279,7 @@ def test_belief_update_matches_pomdp_py_on_a_random_model():
 def test_pbvi_never_above_exact_on_a_dense_grid(horizon):
     model = tiger()
     exact = value(exact_value_iteration(model, horizon), DENSE)
-    for beliefs in (GRID_101, line([0.5]), line([0.1, 0.5, 0.93])):
+    for beliefs in (GRID_101, two_state_beliefs([0.5]), two_state_beliefs([0.1, 0.5, 0.93])):
         assert np.all(value(pbvi(model, beliefs, horizon), DENSE) <= exact + 1e-9)
 
 
@@ -290,8 +288,8 @@ def test_pbvi_never_above_exact_on_a_dense_grid(horizon):
        at=st.floats(0, 1))
 def test_pbvi_is_a_lower_bound_for_any_belief_set(points, horizon, at):
     model = tiger()
-    b = line(at)
-    assert value(pbvi(model, line(points), horizon), b) <= value(exact_value_iteration(model, horizon), b) + 1e-9
+    b = two_state_beliefs(at)
+    assert value(pbvi(model, two_state_beliefs(points), horizon), b) <= value(exact_value_iteration(model, horizon), b) + 1e-9
 
 
 def test_pbvi_is_a_lower_bound_on_a_random_model():
@@ -337,6 +335,126 @@ def test_exact_backup_reports_the_root_action():
     model = tiger()
     alphas, actions = exact_backup(model, np.zeros((1, 2)))
     assert sorted(zip(actions, map(tuple, alphas))) == [(0, (-100, 10)), (1, (10, -100)), (2, (-1, -1))]
+
+
+def test_exact_horizons_are_the_backups_one_after_another():
+    model = random_model(6)
+    steps = exact_horizons(model, 3)
+    assert exact_horizons(model, 0) == [] and exact_value_iteration(model, 0).tolist() == [[0.0, 0.0, 0.0]]
+    previous = np.zeros((1, 3))
+    for alphas, actions in steps:
+        expected, expected_actions = exact_backup(model, previous)
+        np.testing.assert_array_equal(alphas, expected)
+        np.testing.assert_array_equal(actions, expected_actions)
+        previous = alphas
+    np.testing.assert_array_equal(steps[-1][0], exact_value_iteration(model, 3))
+
+
+def test_policy_tree_count_counts_an_action_per_node():
+    """A tree of horizon h branching |O| ways has 1 + |O| + ... + |O|**(h-1) nodes."""
+    assert [policy_tree_count(tiger(), h) for h in range(5)] == [1, 3, 27, 2187, 14_348_907]
+    three_observations = random_model(0, n_actions=2, n_observations=3)
+    assert policy_tree_count(three_observations, 2) == 2 ** (1 + 3)
+    deaf = random_model(0, n_actions=2, n_observations=1)
+    assert policy_tree_count(deaf, 3) == 2**3
+
+
+def test_follow_history_is_the_updates_one_after_another():
+    model = tiger()
+    history = [("listen", "hear-left"), ("listen", 1), (2, "hear-left"), ("open-left", "hear-right")]
+    beliefs, heard = follow_history(model, [0.5, 0.5], history)
+    assert beliefs.shape == (5, 2) and heard.shape == (4,)
+    np.testing.assert_allclose(beliefs[:3, 0], [0.5, 0.85, 0.5], atol=1e-15)
+    np.testing.assert_allclose(heard, [0.5, 0.85 * 0.15 + 0.15 * 0.85, 0.5, 0.5], atol=1e-15)
+    b = np.array([0.5, 0.5])
+    for (action, observation), after in zip(history, beliefs[1:]):
+        b = belief_update(model, b, action, observation)
+        np.testing.assert_array_equal(after, b)
+    with pytest.raises(InputError, match="^observation"):
+        follow_history(model, [0.5, 0.5], [("listen", "silence")])
+
+
+def test_value_gap_is_never_negative_zero_and_measures_pbvi():
+    model, b0 = tiger(), np.array([0.5, 0.5])
+    exact = exact_value_iteration(model, 4)
+    assert str(value_gap(exact, exact, b0)) == "0.0"
+    approx = pbvi(model, two_state_beliefs([0.0, 1.0]), 4)
+    gap = value_gap(exact, approx, b0)
+    assert gap == pytest.approx(value(exact, b0) - value(approx, b0), abs=1e-9) and gap > 40
+    assert np.all(value_gap(exact, approx, DENSE) >= 0)
+
+
+# --- what notebook 01 prints and draws ---------------------------------------------------
+
+def _rows(text: str, skip: int) -> list[list[str]]:
+    return [line.split() for line in text.splitlines()[skip:]]
+
+
+def test_history_and_horizon_tables_print_the_model_s_numbers():
+    model = tiger()
+    history = [("listen", "hear-left"), ("open-right", "hear-left")]
+    beliefs, heard = follow_history(model, [0.5, 0.5], history)
+    rows = _rows(discrete_plots.history_table(model, history, beliefs, heard), 2)
+    assert rows == [["listen", "hear-left", "0.5000", "0.8500"], ["open-right", "hear-left", "0.5000", "0.5000"]]
+    steps = exact_horizons(model, 3)
+    rows = _rows(discrete_plots.horizon_table(model, steps), 1)
+    assert [int(r[1]) for r in rows] == [len(alphas) for alphas, _ in steps]
+    assert [r[2] for r in rows] == ["3", "27", "2,187"]
+    np.testing.assert_allclose([float(r[3]) for r in rows], [-1, -1.95, 2.3098], atol=5e-5)
+    assert {r[4] for r in rows} == {"listen"}
+
+
+def test_pbvi_tables_agree_with_pbvi_itself():
+    model, b0 = tiger(), np.array([0.5, 0.5])
+    exact = exact_value_iteration(model, 3)
+    rows = _rows(discrete_plots.pbvi_grid_table(model, 3, [2, 11]), 2)
+    for n, row in zip((2, 11), rows):
+        approx = pbvi(model, two_state_beliefs(np.linspace(0, 1, n)), 3)
+        assert int(row[0]) == n and int(row[1]) == len(approx)
+        assert float(row[2]) == pytest.approx(value(exact, b0) - value(approx, b0), abs=5e-5)
+        assert row[-1] == "no"
+    rows = _rows(discrete_plots.pbvi_expansion_table(model, 3, 2), 1)
+    assert [int(r[0]) for r in rows] == [0, 1, 2]
+    assert [int(r[1]) for r in rows] == [len(expand_beliefs(model, b0, k)) for k in range(3)]
+    assert float(rows[-1][2]) == pytest.approx(value(pbvi(model, b0, 3, expansions=2), b0), abs=5e-5)
+
+
+def test_gap_intervals_names_where_an_approximation_falls_short():
+    model = tiger()
+    exact = exact_value_iteration(model, 2)
+    assert discrete_plots.gap_intervals(model, exact, exact).startswith("no gap")
+    listen_only = np.array([[-1.0 - 0.95, -1.0 - 0.95]])  # listen twice, whatever the belief
+    text = discrete_plots.gap_intervals(model, exact, listen_only)
+    # listening twice is optimal in the middle only: the gap covers both ends of [0, 1]
+    spans = [tuple(map(float, m)) for m in re.findall(r"\[([\d.]+), ([\d.]+)\]", text)]
+    assert len(spans) == 2 and spans[0][0] == 0.0 and spans[1][1] == 1.0
+    assert "largest gap" in text
+
+
+def test_notebook_01_figures_are_labelled():
+    model = tiger()
+    try:
+        fig = discrete_plots.plot_horizons(model, exact_horizons(model, 2))
+        assert [ax.get_title() for ax in fig.axes] == ["horizon 1: 3 alpha-vectors", "horizon 2: 5 alpha-vectors"]
+        assert all(ax.get_xlabel() == "b(tiger-left)" for ax in fig.axes)
+        assert fig.axes[0].get_ylabel() == "expected discounted reward"
+        assert len(fig.legends[0].get_texts()) == 4  # three first actions and the value
+        fig = discrete_plots.plot_pbvi_comparison(model, 3, grid_size=3, rounds=2)
+        assert [ax.get_title() for ax in fig.axes] == ["3 evenly spaced beliefs, horizon 3",
+                                                       "4 beliefs reached from (0.5, 0.5), horizon 3"]
+        beliefs, _ = follow_history(model, [0.5, 0.5], [("listen", "hear-left")])
+        fig = discrete_plots.plot_beliefs_on_simplex(model, beliefs, ["listen / hear-left"])
+        assert fig.axes[0].get_xlabel() == "b(tiger-left)" and fig.axes[1].get_ylabel() == "b(tiger-left)"
+        with pytest.raises(InputError, match="two states"):
+            discrete_plots.plot_pbvi_comparison(random_model(0), 2)
+    finally:
+        plt.close("all")
+
+
+def test_model_tables_lists_every_array():
+    text = discrete_plots.model_tables(tiger())
+    assert text.count("T[") == text.count("Z[") == 3 and text.endswith("gamma = 0.95")
+    assert "tiger-left          -100          10          -1" in text
 
 
 # --- bad input -------------------------------------------------------------------------
