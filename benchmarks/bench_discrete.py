@@ -10,11 +10,10 @@ belief-tree recursion ``value_function.value``, which gives the value at one bel
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
-from apbi_lite.discrete import exact_value_iteration, pbvi, tiger, value
+from apbi_lite.discrete import exact_value_iteration, pbvi, policy_tree_count, tiger, two_state_beliefs, value
+from benchmarks.timing import best_of
 from tests.test_discrete import pomdp_py_tiger
 
 #: pomdp_py.ValueIteration keeps every policy tree; past this horizon it would need
@@ -22,18 +21,17 @@ from tests.test_discrete import pomdp_py_tiger
 POLICY_TREE_HORIZON_LIMIT = 3
 
 
-def _timed(function, *args):
-    start = time.perf_counter()
-    result = function(*args)
-    return result, time.perf_counter() - start
+def _timed(function, *args, repeat: int = 3):
+    """``function(*args)`` and the fastest of ``repeat`` runs of it, in seconds."""
+    return function(*args), best_of(lambda: function(*args), repeat)
 
 
 def main() -> None:
     model, peer = tiger(), pomdp_py_tiger()
     b0 = np.array([0.5, 0.5])
-    grid = np.stack([np.linspace(0, 1, 101), np.linspace(1, 0, 101)], axis=1)
+    grid = two_state_beliefs(np.linspace(0, 1, 101))
     exact_value_iteration(model, 1)  # import scipy's LP solver before timing anything
-    print("Tiger, gamma = 0.95; times in ms (one run each); k = alpha-vectors (policy trees) kept;"
+    print("Tiger, gamma = 0.95; times in ms (best of 3; pomdp-py VI one run); k = alpha-vectors (policy trees) kept;"
           " V = value at b = (0.5, 0.5)")
     header = (f"{'h':>2} | {'exact VI':>9} {'k':>3} {'V':>9} | {'PBVI-101':>9} {'k':>3} {'V':>9} |"
               f" {'pomdp-py VI':>11} {'k':>19} {'V':>9} | {'belief tree':>11} {'V':>9}")
@@ -43,9 +41,9 @@ def main() -> None:
         exact, t_exact = _timed(exact_value_iteration, model, h)
         point, t_point = _timed(pbvi, model, grid, h)
         tree_value, t_tree = _timed(peer.value, b0, h)
-        trees_count = 3 ** (2**h - 1)  # |A| ** (number of nodes in a binary-observation tree)
+        trees_count = policy_tree_count(model, h)
         if h <= POLICY_TREE_HORIZON_LIMIT:
-            trees, t_trees = _timed(peer.policy_tree_vectors, h)
+            trees, t_trees = _timed(peer.policy_tree_vectors, h, repeat=1)
             vi_cells = f"{1e3 * t_trees:11.1f} {len(trees):19,d} {value(trees, b0):9.4f}"
         else:
             vi_cells = f"{'not run':>11} {trees_count:19,d} {'-':>9}"
