@@ -9,6 +9,7 @@ import pytest
 import apbi_lite
 from apbi_lite.errors import InputError
 from apbi_lite.robot import Layout, UnreachablePoseError, plan_pour
+from apbi_lite.robot.plots import joint_angle_figure, landing_figure, outcome_table
 from apbi_lite.robot.water import GRAVITY, STREAM_SPEED, outcome
 from test_robot_kinematics import LIMITS, dh_flange
 
@@ -121,3 +122,38 @@ def test_a_stream_tilted_down_and_a_miss():
 def test_the_papers_optimum_pours_into_the_glass(how):
     policy = apbi_lite.solve(apbi_lite.paper_task(), seed=0, **how).policy
     assert plan_pour(policy).outcome.lands_in_glass
+
+
+def test_the_outcome_table_reports_each_pour_by_hand_worked_ballistics(pour):
+    low = plan_pour({"x": 32.0, "y": 32.0, "z": 32.0})
+    lines = outcome_table({"optimum": pour, "low": low}, optimum={"x": 37.0, "y": 43.0, "z": 40.0}).splitlines()
+    assert len(lines) == 3 and "off optimum" in lines[0] and "drift" in lines[0]
+    tilt = math.radians(Layout().hold_tilt_deg)
+    vx, vz = STREAM_SPEED * math.sin(tilt), STREAM_SPEED * math.cos(tilt)  # toward the robot, and down
+    for line, (name, lip_z, off) in zip(lines[1:], [("optimum", 0.040, 0.0), ("low", 0.032, math.hypot(5, 11, 8))]):
+        fields = line.split()
+        assert fields[0] == name
+        assert float(fields[4]) == pytest.approx(off, abs=0.05)
+        t = (vz + math.sqrt(vz**2 + 2 * GRAVITY * lip_z)) / GRAVITY
+        assert float(fields[5]) == pytest.approx(vx * t * 1000, abs=0.3)  # the lip as solved is within 0.1 mm
+    o = pour.outcome
+    assert lines[1].endswith(f"in, {37.0 - o.distance_mm:.1f} mm from the edge")
+
+
+def test_the_figures_are_titled_and_labelled_with_units(pour):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    try:
+        joints = joint_angle_figure(pour)
+        assert len(joints.axes) == 7 and joints.get_suptitle()
+        assert all("(deg)" in ax.get_ylabel() for ax in joints.axes) and joints.axes[-1].get_xlabel() == "time (s)"
+        landing = landing_figure({"300 samples": pour}, apbi_lite.paper_task())
+        for ax in landing.axes:
+            assert ax.get_title() and "(mm)" in ax.get_xlabel() and "(mm)" in ax.get_ylabel()
+        labels = landing.axes[0].get_legend_handles_labels()[1]
+        assert "300 samples: lip, lands in" in labels
+    finally:
+        plt.close("all")
