@@ -6,7 +6,10 @@ import numpy as np
 import pytest
 
 from apbi_lite.errors import InputError
-from apbi_lite.robot import JOINT_LIMITS, forward_kinematics, inverse_kinematics, jacobian, pose_errors
+from apbi_lite.robot import (
+    JOINT_LIMITS, forward_kinematics, inverse_kinematics, jacobian, pose_error_vector, pose_errors,
+)
+from apbi_lite.robot.model import dh_forward_kinematics
 
 # Barrett WAM User Manual D1001, Table 5 (a m, alpha rad, d m) and Table 6 (limits, rad).
 DH = [(0, -math.pi / 2, 0), (0, math.pi / 2, 0), (0.045, -math.pi / 2, 0.55), (-0.045, math.pi / 2, 0),
@@ -38,6 +41,33 @@ def test_forward_kinematics_matches_the_dh_table_to_a_micrometre():
     q = random_configurations(500, seed=1)
     reference = np.array([dh_flange(x) for x in q])
     assert np.max(np.abs(forward_kinematics(q) - reference)) < 1e-6
+
+
+def test_the_packages_own_dh_chain_is_the_dh_table():
+    """model.dh_forward_kinematics, which notebook 07 sets beside the URDF, against this file's chain."""
+    for q in random_configurations(50, seed=6):
+        np.testing.assert_allclose(dh_forward_kinematics(q), dh_flange(q), atol=1e-12)
+
+
+def test_the_pose_error_vector_is_what_a_damped_jacobian_step_removes():
+    """Notebook 07's IK step: e is (target - reached position, rotation vector from reached
+    to target), so repeating q + J^T (J J^T + l^2 I)^-1 e at least halves it every step."""
+    q_goal = random_configurations(1, seed=7)[0]
+    goal = dh_flange(q_goal)
+    np.testing.assert_allclose(pose_error_vector(q_goal, goal), np.zeros(6), atol=1e-6)  # the URDF and DH agree to 1e-6
+    q = q_goal + np.random.default_rng(8).normal(0.0, 0.1, 7)
+    e = pose_error_vector(q, goal)
+    np.testing.assert_allclose(e[:3], goal[:3, 3] - dh_flange(q)[:3, 3], atol=1e-6)
+    angle = np.degrees(np.arccos(np.clip((np.trace(goal[:3, :3] @ dh_flange(q)[:3, :3].T) - 1) / 2, -1, 1)))
+    assert np.degrees(np.linalg.norm(e[3:])) == pytest.approx(angle, abs=1e-4)
+    norms = []
+    for _ in range(7):
+        e = pose_error_vector(q, goal)
+        norms.append(np.linalg.norm(e))
+        J = jacobian(q)
+        q = q + J.T @ np.linalg.solve(J @ J.T + 1e-6 * np.eye(6), e)
+    assert all(after < 0.5 * before for before, after in zip(norms, norms[1:]) if before > 1e-9)
+    assert norms[-1] < 1e-6
 
 
 def test_forward_kinematics_keeps_batch_shape_and_the_home_pose():

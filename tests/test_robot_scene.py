@@ -108,7 +108,7 @@ def test_importing_the_package_and_building_the_pour_parser_loads_no_heavy_modul
         "import argparse, sys, apbi_lite, apbi_lite.robot\n"
         "from apbi_lite.robot.command import add_parser\n"
         "add_parser(argparse.ArgumentParser().add_subparsers())\n"
-        "print(sorted(m for m in ('torch', 'pytorch_kinematics', 'meshcat') if m in sys.modules))\n"
+        "print(sorted(m for m in ('torch', 'pytorch_kinematics', 'meshcat', 'matplotlib') if m in sys.modules))\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
