@@ -54,8 +54,9 @@ The schemes (:data:`SCHEME_INFO` holds each one's idea and assumptions):
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
-from typing import Callable, Iterable, Sequence
+from typing import Callable, Iterable, Mapping, Sequence
 
 import numpy as np
 from scipy.special import ndtr, ndtri
@@ -66,7 +67,7 @@ from .readings import DEFAULT, Reading
 from .references import Mixture, axis_objectives, closed_form
 from .sampling import check_sample_count, check_seed, seed_list, uniform_samples
 from .solver import Solution
-from .study_engine import CountStats, Study
+from .study_engine import CountStats, Study, study
 from .task import Task, paper_task, task_from_dict
 
 #: The adaptive schemes, by name (``solve(..., method="adaptive", scheme=NAME)``).
@@ -131,6 +132,14 @@ class CountedObjective:
     def value(self, u) -> np.ndarray:
         """V itself (uncounted)."""
         return np.exp(self.log_value(u))
+
+    def peaks(self, step: float = 0.001) -> tuple[np.ndarray, np.ndarray]:
+        """The local maxima of V on a grid of ``step`` mm over the interval (uncounted):
+        their positions (mm) and heights relative to the tallest, in position order."""
+        u = np.arange(self.lo, self.hi + step / 2, step)
+        v = self.log_value(u)
+        i = np.flatnonzero((v[1:-1] > v[:-2]) & (v[1:-1] >= v[2:])) + 1
+        return u[i], np.exp(v[i] - v.max())
 
     def mode(self) -> float:
         """The closed-form optimum of this axis (what every method is measured against)."""
@@ -602,14 +611,128 @@ def uniform_evaluations_to(task: Task, seeds: int | Iterable[int] = 1000, readin
 
 
 def compare(task: Task | None = None, budgets: Iterable[int] = (10, 20, 30, 50, 100), seeds: int | Iterable[int] = 1000,
-            reading: Reading = DEFAULT, schemes: Sequence[str] = SCHEMES) -> dict[str, Study]:
+            reading: Reading = DEFAULT, schemes: Sequence[str] = SCHEMES, progress: bool = False) -> dict[str, Study]:
     """Uniform sampling (on the same limit objective) and each scheme at the same
-    budgets: method name -> :class:`Study`, rows per budget."""
+    budgets: method name -> :class:`Study`, rows per budget. ``progress`` prints one
+    line per method as it finishes, with its wall time."""
     budgets = sorted(set(budgets))
-    out = {"uniform": study_uniform_limit(task, budgets, seeds, reading)}
-    for scheme in schemes:
-        out[scheme] = study_adaptive(task, budgets, seeds, scheme, reading)
+    n_seeds = len(seed_list(seeds))
+    runs = [("uniform", lambda: study_uniform_limit(task, budgets, seeds, reading))]
+    runs += [(s, lambda s=s: study_adaptive(task, budgets, seeds, s, reading)) for s in schemes]
+    out = {}
+    for name, make in runs:
+        start = time.perf_counter()
+        out[name] = make()
+        if progress:
+            print(f"{name}: {len(budgets)} budgets x {n_seeds} seeds in {time.perf_counter() - start:.1f} s", flush=True)
     return out
+
+
+def format_compare(studies: Mapping[str, Study], budgets: Sequence[int] = (10, 20, 30, 50, 100),
+                   title: str = "Table 1") -> str:
+    """:func:`compare`'s studies as text: per method and listed budget, the median and
+    95th percentile of the distance to the optimum (mm) and the shares of seeds within 1
+    and 2 mm on every axis."""
+    seeds = len(next(iter(studies.values())).seeds)
+    lines = [f"{title}, {seeds} seeds: distance to the optimum (mm) and share of seeds within 1 / 2 mm on every axis",
+             f"{'method':<8} {'budget':>6} {'median':>8} {'p95':>8} {'1 mm':>7} {'2 mm':>7}"]
+    for name, result in studies.items():
+        for row in result.rows:
+            if row.samples in budgets:
+                lines.append(f"{name:<8} {row.samples:>6} {row.median_error_mm:>8.3f} {row.p95_error_mm:>8.3f} "
+                             f"{row.within(1):>7.1%} {row.within(2):>7.1%}")
+    return "\n".join(lines)
+
+
+def axis_within(errors: np.ndarray, mm: float = 1.0) -> np.ndarray:
+    """Per axis (the last axis of ``errors``), the share of seeds (axis 0) within ``mm``."""
+    return np.mean(np.abs(errors) <= mm + 1e-9, axis=0)
+
+
+def runs_at(budget: int = DEFAULT_BUDGET, seeds: int | Iterable[int] = 1000,
+            tasks: Mapping[str, Callable[[], Task]] | None = None, schemes: Sequence[str] = SCHEMES,
+            reading: Reading = DEFAULT) -> dict[str, dict[str, Run]]:
+    """Every scheme on every task (default :data:`TASKS`) at one budget: task -> scheme -> :class:`Run`."""
+    tasks = TASKS if tasks is None else tasks
+    return {name: {s: run(make(), s, budget, seeds, reading) for s in schemes} for name, make in tasks.items()}
+
+
+def format_runs_at(runs: Mapping[str, Mapping[str, Run]], mm: float = 1.0) -> str:
+    """:func:`runs_at` as text: per task and scheme, the share of seeds within ``mm`` on
+    every axis and, in brackets, per axis (%)."""
+    schemes = list(next(iter(runs.values())))
+    lines = [f"{'task':<9}" + "".join(f"{s:>24}" for s in schemes)]
+    for name, by_scheme in runs.items():
+        cells = []
+        for result in by_scheme.values():
+            per_axis = "/".join(f"{100 * v:.0f}" for v in axis_within(result.errors, mm))
+            cells.append(f"{within_every_axis(result.errors, mm):.1%} ({per_axis})")
+        lines.append(f"{name:<9}" + "".join(f"{c:>24}" for c in cells))
+    return "\n".join(lines)
+
+
+def failures(runs: Mapping[str, Mapping[str, Run]], mm: float = 1.0, share: float = 0.95) -> dict[str, list[str]]:
+    """Where each scheme fails in :func:`runs_at`'s runs: scheme -> ["task (axes)", ...]
+    for every task with an axis on which fewer than ``share`` of seeds are within ``mm``."""
+    out: dict[str, list[str]] = {}
+    for name, by_scheme in runs.items():
+        for s, result in by_scheme.items():
+            axes = [a for a, v in zip(result.task.axes, axis_within(result.errors, mm)) if v < share - 1e-12]
+            out.setdefault(s, [])
+            if axes:
+                out[s].append(f"{name} ({', '.join(axes)})")
+    return out
+
+
+# --------------------------------------------------------------------------- evaluations to 1 mm
+
+#: The budgets at which the schemes are tried when counting evaluations to 1 mm.
+BUDGETS = (5, 10, 15, 20, 25, 30, 40, 50, 60, 80, 100, 150, 200, 300)
+#: The sample counts at which APBI as the paper runs it (its sampled objective) is tried.
+PAPER_COUNTS = (20, 30, 40, 54, 60, 80, 100, 150, 200, 250, 300, 400, 500, 600, 800, 1000)
+#: Uniform sampling on the limit objective is tried at every n from 1 to this.
+UNIFORM_N_MAX = 1000
+#: The columns of :func:`evaluations_needed`, in order, and the largest count each tries.
+EVALUATION_METHODS = {"uniform, paper": PAPER_COUNTS[-1], "uniform, limit": UNIFORM_N_MAX,
+                      **{s: BUDGETS[-1] for s in SCHEMES}}
+
+
+def evaluations_needed(task: Task, seeds: int | Iterable[int] = 1000, reading: Reading = DEFAULT,
+                       mm: float = 1.0, share: float = 0.95) -> dict[str, int | None]:
+    """Per method, the evaluations per axis from which ``share`` of seeds are within
+    ``mm`` of the continuous optimum on every axis (None: not by the largest tried):
+    "uniform, paper" is APBI as the paper runs it (:func:`apbi_lite.study`, at
+    :data:`PAPER_COUNTS`), "uniform, limit" the paper's samples on the limit objective
+    (every n to :data:`UNIFORM_N_MAX`), then each scheme (at :data:`BUDGETS`). About
+    9 s per task for 1,000 seeds."""
+    out = {"uniform, paper": evaluations_to(study(task, PAPER_COUNTS, seeds, reading), mm, share),
+           "uniform, limit": uniform_evaluations_to(task, seeds, reading, mm, share, UNIFORM_N_MAX)}
+    for scheme in SCHEMES:
+        out[scheme] = evaluations_to(study_adaptive(task, BUDGETS, seeds, scheme, reading), mm, share)
+    return out
+
+
+def format_evaluations(table: Mapping[str, Mapping[str, int | None]]) -> str:
+    """task -> :func:`evaluations_needed` as text; "> N" where a method never holds up to N."""
+    lines = [f"{'task':<9}" + "".join(f"{m:>16}" for m in EVALUATION_METHODS)]
+    for name, needed in table.items():
+        lines.append(f"{name:<9}" + "".join(
+            f"{needed[m] if needed[m] is not None else f'> {largest}':>16}" for m, largest in EVALUATION_METHODS.items()))
+    return "\n".join(lines)
+
+
+#: :func:`evaluations_needed` on each of :data:`TASKS` for seeds 0..999, as recorded from
+#: ``python -m benchmarks adaptive``. Recomputing takes about 35 s, too long for notebook
+#: 06, which prints this record; ``tests/test_adaptive.py`` recomputes it and fails if the
+#: package no longer gives these numbers.
+RECORDED_EVALUATIONS: dict[str, dict[str, int | None]] = {
+    "paper": {"uniform, paper": 400, "uniform, limit": 306, "belief": 20, "refine": 300, "cem": 50},
+    "two-peak": {"uniform, paper": 400, "uniform, limit": 451, "belief": 25, "refine": 300, "cem": 300},
+    "edge": {"uniform, paper": None, "uniform, limit": 289, "belief": 15, "refine": 25, "cem": 100},
+    "apart": {"uniform, paper": None, "uniform, limit": 309, "belief": None, "refine": 25, "cem": 50},
+}
+#: The seeds :data:`RECORDED_EVALUATIONS` was computed over.
+RECORDED_SEEDS = 1000
 
 
 # --------------------------------------------------------------------------- harder tasks

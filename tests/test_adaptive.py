@@ -247,3 +247,55 @@ def test_figures_draw(monkeypatch):
     for fig in figures:
         assert fig.axes and fig.get_size_inches()[0] <= 10.5
         plt.close(fig)
+
+
+def test_recorded_evaluations_are_what_the_package_computes():
+    """Notebook 06 prints :data:`adaptive.RECORDED_EVALUATIONS` instead of recomputing it
+    (about 35 s): recompute it here, over the seeds it was recorded for."""
+    assert set(A.RECORDED_EVALUATIONS) == set(A.TASKS)
+    for name, make in A.TASKS.items():
+        assert A.evaluations_needed(make(), A.RECORDED_SEEDS) == A.RECORDED_EVALUATIONS[name], name
+
+
+def test_format_evaluations_says_when_a_method_never_gets_there():
+    text = A.format_evaluations(A.RECORDED_EVALUATIONS)
+    lines = text.splitlines()
+    assert len(lines) == 1 + len(A.TASKS)
+    assert lines[0].split()[0] == "task" and "uniform, paper" in lines[0]
+    apart = next(line for line in lines if line.startswith("apart"))
+    assert apart.split()[1:] == [">", "1000", "309", ">", "300", "25", "50"]
+
+
+def test_runs_at_failures_and_its_table_agree_with_the_runs():
+    tasks = {"paper": paper_task, "apart": A.apart_task}
+    runs = A.runs_at(30, 200, tasks)
+    assert list(runs) == list(tasks) and all(list(r) == list(A.SCHEMES) for r in runs.values())
+    belief = runs["apart"]["belief"]
+    per_axis = A.axis_within(belief.errors)
+    assert per_axis.shape == (3,) and per_axis[2] < 0.05  # z's peak is outside the belief
+    assert np.allclose(per_axis, [np.mean(np.abs(belief.errors[:, a]) <= 1) for a in range(3)])
+    fails = A.failures(runs)
+    assert set(fails) == set(A.SCHEMES)
+    assert fails["belief"] == ["apart (z)"] and "paper (y)" in fails["refine"]
+    table = A.format_runs_at(runs).splitlines()
+    assert len(table) == 1 + len(tasks)
+    assert f"{A.within_every_axis(belief.errors):.1%} (" in table[2]
+
+
+def test_compare_and_format_compare():
+    task = paper_task()
+    studies = A.compare(task, (10, 30), 50)
+    assert list(studies) == ["uniform", *A.SCHEMES]
+    text = A.format_compare(studies, (30,))
+    rows = text.splitlines()[2:]
+    assert [r.split()[0] for r in rows] == list(studies) and all(r.split()[1] == "30" for r in rows)
+    belief30 = studies["belief"].row(30)
+    assert rows[1].split()[2] == f"{belief30.median_error_mm:.3f}"
+
+
+def test_peaks_finds_both_of_ys_peaks_and_the_modes_height_is_one():
+    objective = A.axis_problems(paper_task())[1].objective
+    where, height = objective.peaks()
+    assert where[np.argmax(height)] == pytest.approx(objective.mode(), abs=1e-3)
+    assert len(where) == 2 and where[0] == pytest.approx(39.0, abs=0.05) and 0.5 < height[0] < 0.75
+    assert objective.count == 0  # looking at the curve is not an evaluation
