@@ -10,10 +10,11 @@ when a figure or an explorer is made.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 
+from . import gaussian
 from .algorithm import Picks, SensorGaussians, combine
 from .errors import InputError
 from .literal import Trace
@@ -47,6 +48,30 @@ def sensor_table(task: Task, reading: Reading = DEFAULT) -> str:
         cells = "".join(f"{f'[{interval[a][0]:g}, {interval[a][1]:g}]':>16}{m:>7.2f}{s:>7.3f}"
                         for a, m, s in zip(task.axes, mean, sd))
         lines.append(f"{name:<11}{cells}")
+    return "\n".join(lines)
+
+
+def product_table(task: Task, axis: str, scale: Callable, mean: Callable, sd: Callable,
+                  reading: Reading = DEFAULT, tolerance: float = 1e-12) -> str:
+    """Each observer's belief times the main sensor's reward on ``axis``, b_o(u) R(u), as
+    a scaled Gaussian: its scale, mean and sd by :func:`apbi_lite.gaussian.product`; whether
+    the formulas ``scale``, ``mean`` and ``sd`` (functions of (m1, s1, m2, s2), say derived
+    with sympy) give the same three numbers; and whether the scaled Gaussian is b_o R
+    pointwise on the axis's sensor window, both to ``tolerance`` (relative)."""
+    a = _axis_index(task, axis)
+    g = SensorGaussians.of(task, reading)
+    u = np.linspace(*sensor_window(task, axis), 4001)
+    check = f"(to {tolerance:g})"
+    lines = [f"{f'b_o({axis}) R({axis})':<12}{'scale':>10}{'mean':>9}{'sd':>8}  {'sympy = gaussian.product':>26}"
+             f"  {'= b_o R pointwise':>18}"]
+    for o in range(len(task.observers)):
+        args = (g.obs_mean[o, a], g.obs_sd[o, a], g.main_mean[a], g.main_sd[a])
+        k, m, s = gaussian.product(*args)
+        formulas = max(abs(scale(*args) / k - 1), abs(mean(*args) / m - 1), abs(sd(*args) / s - 1)) < tolerance
+        direct = g.belief(a, u)[o] * g.reward(a, u)
+        pointwise = np.max(np.abs(k * gaussian.pdf(u, m, s) - direct)) / direct.max() < tolerance
+        lines.append(f"observer {o + 1:<3}{k:>10.5f}{m:>9.3f}{s:>8.3f}  {f'{formulas} {check}':>26}"
+                     f"  {f'{pointwise} {check}':>18}")
     return "\n".join(lines)
 
 
@@ -300,6 +325,18 @@ def trace_table(task: Task, trace: Trace, reading: Reading = DEFAULT, digits: in
         v_hor = row["V_hor"]
         lines.append(f"  V_hor[{h}] = {v_hor:.{digits - 1}e}" if v_hor >= 0 else f"  V_hor[{h}] = -1 (not set yet)")
     return "\n".join(lines)
+
+
+def trace_agreement(task: Task, trace: Trace, per_observer: Sequence[np.ndarray]) -> float:
+    """The largest relative difference between the V that each PBViteration call of a
+    :class:`~apbi_lite.literal.Trace` recorded and the vectorised one for the same axis
+    and observer (``per_observer``: :func:`apbi_lite.algorithm.observer_values`)."""
+    largest = 0.0
+    for row in trace.rows:
+        literal = np.asarray(row["V"], dtype=float)
+        fast = np.asarray(per_observer[task.axes.index(row["axis"])][row["o"]], dtype=float)
+        largest = max(largest, float(np.max(np.abs(literal - fast) / np.maximum(np.abs(literal), 1e-300))))
+    return largest
 
 
 def plot_policy_tree(task: Task, samples: Sequence[np.ndarray], picks: Picks, ax=None):

@@ -200,3 +200,39 @@ def test_policy_tree_takes_per_axis_sample_sets_and_refuses_huge_ones():
     big = uniform_samples(TASK, 21, 0)
     with pytest.raises(InputError, match="20 samples"):
         mp.plot_policy_tree(TASK, big, apbi(TASK, big))
+
+
+def test_product_table_checks_the_formulas_it_is_given():
+    from apbi_lite import gaussian
+
+    def scale(m1, s1, m2, s2):
+        return gaussian.pdf(m1, m2, np.sqrt(s1**2 + s2**2))
+
+    def mean(m1, s1, m2, s2):
+        return (m1 * s2**2 + m2 * s1**2) / (s1**2 + s2**2)
+
+    def sd(m1, s1, m2, s2):
+        return 1 / np.sqrt(1 / s1**2 + 1 / s2**2)
+
+    rows = mp.product_table(TASK, "y", scale, mean, sd).splitlines()[1:]
+    assert len(rows) == len(TASK.observers)
+    g = SensorGaussians.of(TASK)
+    for o, row in enumerate(rows):
+        k, m, s = gaussian.product(g.obs_mean[o, 1], g.obs_sd[o, 1], g.main_mean[1], g.main_sd[1])
+        assert [float(v) for v in row.split()[2:5]] == [round(k, 5), round(m, 3), round(s, 3)]
+        assert row.count("True (to 1e-12)") == 2
+    wrong_mean = mp.product_table(TASK, "y", scale, lambda m1, s1, m2, s2: m1, sd)  # the observer's own mean
+    assert all("False (to 1e-12)     True" in row for row in wrong_mean.splitlines()[1:])
+
+
+def test_trace_agreement_measures_the_literal_against_the_vectorised_code():
+    from apbi_lite.algorithm import observer_values
+
+    samples = uniform_samples(TASK, 6, 58)
+    trace = Trace()
+    apbi_literal(TASK, samples, trace=trace)
+    per_observer = observer_values(TASK, samples)
+    assert mp.trace_agreement(TASK, trace, per_observer) < 1e-12
+    off = [v.copy() for v in per_observer]
+    off[1][2] *= 1.01  # observer 3's V on y, one per cent off
+    assert mp.trace_agreement(TASK, trace, off) == pytest.approx(0.01, rel=1e-6)
