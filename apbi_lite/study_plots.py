@@ -285,3 +285,42 @@ def near_sample_share(task: Task | None = None, n: int = 54, mm: float = 1.0, se
     a = task.axes.index(axis)
     u = uniform_samples(task, n, np.arange(seeds), reading)[a]
     return float(np.mean(np.any(np.abs(u - closed_form(task, reading)[a]) <= mm + 1e-9, axis=1)))
+
+
+def unchanged_share(result: Study, counts: Sequence[int] = (54, 60, 80, 100)) -> float:
+    """The share of seeds whose pick is the same at every one of ``counts``: Table 2's
+    own sign of convergence, an output that holds still (the paper's (39, 41, 40) from
+    54 to 100 samples), whatever that output is."""
+    first = result.row(counts[0]).picks
+    return float(np.mean(np.all([np.all(result.row(n).picks == first, axis=1) for n in counts[1:]], axis=0)))
+
+
+def top_picks(result: Study, n: int, k: int = 3) -> str:
+    """The ``k`` most common picks at n samples with their shares of seeds, then, per
+    axis, the share of seeds on each of its two most common values."""
+    picks = result.row(n).picks
+    values, counts = np.unique(picks, axis=0, return_counts=True)
+    order = np.argsort(-counts, kind="stable")[:k]
+    share = lambda c: f"{c / len(picks):.1%}"  # noqa: E731
+    lines = [f"{n} samples, {len(picks)} seeds; most common picks: "
+             + ", ".join("(" + ", ".join(f"{v:g}" for v in values[i]) + f") {share(counts[i])}" for i in order)]
+    for a, name in enumerate(result.task.axes):
+        v, c = np.unique(picks[:, a], return_counts=True)
+        top = np.argsort(-c, kind="stable")[:2]
+        lines.append(f"  {name}: " + ", ".join(f"{v[i]:g} mm {share(c[i])}" for i in top))
+    return "\n".join(lines)
+
+
+def spread_table(result: Study, counts: Sequence[int] | None = None) -> str:
+    """Per count (default: every row), the distance to the continuous optimum over seeds
+    (5th percentile, median, 95th percentile, largest), the shares within 1 and 2 mm on
+    every axis, and the median pick per axis, all in mm."""
+    axes = result.task.axes
+    lines = [f"{'samples':>7} {'p5':>6} {'median':>7} {'p95':>6} {'max':>6} {'<=1 mm':>7} {'<=2 mm':>7}   median pick "
+             + " ".join(f"{a:>3}" for a in axes)]
+    for row in result.rows if counts is None else [result.row(n) for n in counts]:
+        d = row.distance
+        lines.append(f"{row.samples:>7} {np.percentile(d, 5):>6.2f} {np.median(d):>7.2f} {np.percentile(d, 95):>6.2f} "
+                     f"{d.max():>6.2f} {row.within(1):>7.1%} {row.within(2):>7.1%}   {'':>11} "
+                     + " ".join(f"{v:>3g}" for v in np.median(row.picks, axis=0)))
+    return "\n".join(lines)

@@ -123,3 +123,28 @@ def test_near_sample_share_against_the_closed_form_and_a_loop():
     y_opt = closed_form(TASK)[1]
     loop = np.mean([np.any(np.abs(solve(TASK, 54, s).samples["y"] - y_opt) <= 1) for s in range(50)])
     assert sp.near_sample_share(TASK, 54, 1.0, seeds=50) == pytest.approx(loop)
+
+
+def test_unchanged_share_by_brute_force(small):
+    same = [len({tuple(solve(TASK, n, seed).as_array()) for n in (54, 60, 80, 100)}) == 1 for seed in range(25)]
+    assert sp.unchanged_share(small, (54, 60, 80, 100)) == pytest.approx(np.mean(same))
+
+
+def test_top_picks_counts_seeds_by_solving_each(small):
+    picks = [tuple(solve(TASK, 300, seed).as_array()) for seed in range(25)]
+    (best, count), = [max(((p, picks.count(p)) for p in set(picks)), key=lambda pc: (pc[1], [-v for v in pc[0]]))]
+    lines = sp.top_picks(small, 300, k=1).splitlines()
+    assert lines[0].endswith("(" + ", ".join(f"{v:g}" for v in best) + f") {count / 25:.1%}")
+    y = [p[1] for p in picks]
+    top_y = max(set(y), key=lambda v: (y.count(v), -v))
+    assert lines[2].startswith(f"  y: {top_y:g} mm {y.count(top_y) / 25:.1%}")
+
+
+def test_spread_table_rows_are_the_studys_statistics(small):
+    lines = sp.spread_table(small, (54, 300)).splitlines()
+    assert len(lines) == 3 and lines[0].split()[:4] == ["samples", "p5", "median", "p95"]
+    for line, n in zip(lines[1:], (54, 300)):
+        row, cells = small.row(n), line.split()
+        assert cells[0] == str(n) and cells[2] == f"{row.median_error_mm:.2f}" and cells[3] == f"{row.p95_error_mm:.2f}"
+        assert cells[4] == f"{row.distance.max():.2f}" and cells[5] == f"{row.within(1):.1%}"
+        assert [float(v) for v in cells[-3:]] == list(np.median(row.picks, axis=0))
