@@ -13,8 +13,7 @@ import json
 from pathlib import Path
 
 from apbi_lite.errors import InputError
-
-METHODS = ("uniform", "dense", "closed-form")
+from apbi_lite.solver import METHODS
 DEFAULT_OUT = "pour.html"
 
 
