@@ -1,9 +1,21 @@
 """Check functions for the notebooks' exercises: each takes the student's answer and
-returns a :class:`Feedback` that says what is right or specifically what is wrong."""
+returns a :class:`Feedback` that says what is right or specifically what is wrong.
+
+One module per topic: ``primer`` (notebook 01), ``model`` (02-03), ``study`` (04-05),
+``adaptive`` (06); every check is also here, so a notebook needs only
+``from apbi_lite import exercises``.
+"""
 
 from .adaptive import check_cem_update
 from .checking import Feedback, run_check
+from .model import check_axis_value, check_belief, check_calc_val, check_pick_prediction
 from .primer import check_belief_update
 from .study import check_hit_probability, check_share_within, check_sigma, check_y_direction
 
-__all__ = ["Feedback", "run_check", "check_belief_update", "check_sigma", "check_y_direction", "check_share_within", "check_hit_probability", "check_cem_update"]
+__all__ = [
+    "Feedback", "run_check",
+    "check_belief_update",
+    "check_belief", "check_calc_val", "check_pick_prediction", "check_axis_value",
+    "check_sigma", "check_y_direction", "check_share_within", "check_hit_probability",
+    "check_cem_update",
+]
