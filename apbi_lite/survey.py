@@ -362,3 +362,33 @@ def sensor_table(task: Task | None = None, reading: Reading = DEFAULT) -> str:
         lines.append(f"{name:<20}" + "".join(cells))
     lines.append((f"{'range':<20}" + "".join(f"{f'{lo:g}..{hi:g}':>16}{'':>13}" for lo, hi in task.range_array())).rstrip())
     return "\n".join(lines)
+
+
+def format_reproducing(rows: Sequence[ReadingRow], samples: int = 300) -> str:
+    """The readings whose optimum rounds half up to the reported one, each with its
+    margins on x and y and where its picks converge; then how many readings' 1 mm grid
+    gives the reported y, and the largest share of seeds whose ``samples``-sample pick
+    (as :func:`readings_table` ran it) is the reported optimum."""
+    lines = [f"Readings whose optimum rounds half up to ({', '.join(f'{v:g}' for v in rows[0].reported)}):"]
+    for r in rows:
+        if r.reproduces:
+            rd = r.reading
+            lines.append(f"  {rd.sigma:<16} {rd.observations}/{rd.backup}/{rd.rounding:<4}  x {r.margin[0]:+.3f}  "
+                         f"y {r.margin[1]:+.3f} mm from the flip;  converges to {r.converges_to.astype(int)}")
+    y = rows[0].reported[1]
+    lines.append(f"readings whose 1 mm grid gives y = {y:g}: {sum(r.grid_1mm[1] == y for r in rows)} of {len(rows)}")
+    shares = [r.share_at_n for r in rows if r.share_at_n is not None]
+    if shares:
+        lines.append(f"largest share of seeds whose {samples}-sample pick is ({', '.join(f'{v:g}' for v in rows[0].reported)}): "
+                     f"{max(shares):.1%}")
+    return "\n".join(lines)
+
+
+def compare_rows(rows: Sequence[ReadingRow], others: Sequence[ReadingRow]) -> tuple[float, bool]:
+    """Two tables of the same readings under another option (e.g. per-axis sample sets):
+    the largest change of any optimum coordinate (mm), and whether any row's rounded
+    optimum, convergence or 1 mm grid changed."""
+    largest = max(float(np.abs(a.optimum - b.optimum).max()) for a, b in zip(rows, others))
+    changed = any(not (np.array_equal(a.half_up, b.half_up) and np.array_equal(a.converges_to, b.converges_to)
+                       and np.array_equal(a.grid_1mm, b.grid_1mm)) for a, b in zip(rows, others))
+    return largest, changed

@@ -231,3 +231,23 @@ def test_format_horizon_orders_marks_the_orders_that_reproduce():
     text = survey.format_horizon_orders(survey.horizon_orders(TASK))
     assert sum(line.endswith("yes") for line in text.splitlines()) == 2
     assert text.splitlines()[1].startswith("x -> y -> z")
+
+
+def test_format_reproducing_lists_exactly_the_reproducing_readings():
+    rows = survey.readings_table(TASK, seeds=0)
+    lines = survey.format_reproducing(rows).splitlines()
+    listed = lines[1:-1]
+    assert len(listed) == sum(r.reproduces for r in rows) > 0
+    default = next(r for r in rows if r.reading == DEFAULT)
+    assert any(line.split()[:2] == ["2-sigma", "sum/sum/1mm"] and f"y {default.margin[1]:+.3f}" in line for line in listed)
+    assert lines[-1] == f"readings whose 1 mm grid gives y = 43: {sum(r.grid_1mm[1] == 43 for r in rows)} of {len(rows)}"
+    shared = survey.readings_table(TASK, [DEFAULT], seeds=20, samples=300)
+    assert survey.format_reproducing(shared).splitlines()[-1].endswith(f"300-sample pick is (37, 43, 40): {shared[0].share_at_n:.1%}")
+
+
+def test_compare_rows_sees_a_change_and_no_change():
+    rows = survey.readings_table(TASK, [DEFAULT], seeds=0)
+    assert survey.compare_rows(rows, rows) == (0.0, False)
+    other = survey.readings_table(TASK, [DEFAULT.with_(backup="mean")], seeds=0)
+    largest, changed = survey.compare_rows(rows, other)
+    assert changed and largest == pytest.approx(np.abs(rows[0].optimum - other[0].optimum).max())
