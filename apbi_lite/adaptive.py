@@ -1,4 +1,4 @@
-"""Adaptive point selection for APBI: where to spend a fixed budget of evaluations (issue 5).
+"""Adaptive point selection for APBI: where to spend a fixed budget of evaluations.
 
 The paper's title says "adaptive", but section 4.3 samples uniformly ("uniform sampling
 was employed, which will be improved in future works") and the conclusion (section 6)
@@ -75,7 +75,7 @@ SCHEMES = ("belief", "refine", "cem")
 #: The scheme used when none is named: the best on Table 1 and on the two-peak and edge
 #: tasks (it fails on the apart task; see the benchmark).
 DEFAULT_SCHEME = "belief"
-#: Evaluations per horizon when no budget is given (the issue's target figure).
+#: Evaluations per horizon when no budget is given (the target: within 1 mm on every axis in 95% of seeds).
 DEFAULT_BUDGET = 30
 #: Random numbers drawn per evaluation (a scheme may use fewer).
 UNIFORMS_PER_EVALUATION = 2

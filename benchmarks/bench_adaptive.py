@@ -1,10 +1,10 @@
-"""Adaptive point selection against uniform sampling (issue 5), side by side in one run.
+"""Adaptive point selection against uniform sampling, side by side in one run.
 
 Prints, per task: the evaluations per axis each method needs before the pick is within
 1 mm of the continuous optimum on every axis in 95% of 1,000 seeds
 (:func:`apbi_lite.adaptive.evaluations_needed`; notebook 06 prints the record of this
 table, :data:`apbi_lite.adaptive.RECORDED_EVALUATIONS`, and says so whether it still
-matches); the issue's figure (a budget of 30, the best scheme within 1 mm in at least
+matches); the target figure (a budget of 30, the best scheme within 1 mm in at least
 95% of 1,000 seeds on Table 1 and on the two-peak and edge tasks) with where each scheme
 fails; and the wall time per solve. Every method is scored on the continuous-limit value
 function (:mod:`apbi_lite.adaptive`); "uniform, paper" is APBI on uniform samples as the
@@ -22,7 +22,7 @@ from apbi_lite.references import closed_form
 from benchmarks.timing import best_of
 
 SEEDS = 1000
-HARD = ("paper", "two-peak", "edge")  # the tasks the issue's figure is stated for
+HARD = ("paper", "two-peak", "edge")  # the tasks the target figure is stated for
 
 
 def main() -> None:

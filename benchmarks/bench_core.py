@@ -1,7 +1,7 @@
 """The core's speed: vectorised APBI against the literal transcription, the study over
 1,000 seeds, the closed form against a fine grid, and what ``import apbi_lite`` costs.
 
-Targets (issue: the apbi_lite core): vectorised >= 100x faster than literal at n = 300;
+Targets: vectorised >= 100x faster than literal at n = 300;
 the study over 1,000 seeds x Table 2's nine counts under 1 s; ``import apbi_lite``
 loads neither torch nor meshcat.
 """

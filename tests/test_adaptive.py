@@ -1,4 +1,4 @@
-"""Adaptive point selection (issue 5): budgets counted exactly, picks inside the range,
+"""Adaptive point selection: budgets counted exactly, picks inside the range,
 determinism per seed, the shared objective, and the two-peak task that separates the
 schemes that assume one peak from the one that does not."""
 

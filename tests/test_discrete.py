@@ -1,5 +1,5 @@
 """apbi_lite.discrete: the Tiger model, the belief update, exact value iteration and PBVI,
-checked by hand, against pomdp-py, and against each other (issue 6).
+checked by hand, against pomdp-py, and against each other.
 
 The pomdp-py peer is defined here (benchmarks/bench_discrete.py reuses it). pomdp-py
 offers two exact solvers, and they are not the same computation:

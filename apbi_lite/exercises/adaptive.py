@@ -1,4 +1,4 @@
-"""The check for notebook 06's exercise: the cross-entropy method's update (issue 5).
+"""The check for notebook 06's exercise: the cross-entropy method's update.
 
 The student writes ``cem_update(points, values, n_elite)``: the mean and standard
 deviation of the ``n_elite`` points with the highest values, the Gaussian the next round
