@@ -49,11 +49,11 @@ def uniform_samples(task: Task, n: int, seeds: Iterable[int] | int, reading: Rea
     """
     n = check_sample_count(n)
     single = np.isscalar(seeds)
-    seed_list = [seeds] if single else list(seeds)
+    seed_values = [check_seed(seeds)] if single else seed_list(seeds)
     bounds = sample_bounds(task, reading)
     sets = 1 if reading.sample_sets == "shared" else len(task.axes)
     lo, hi = bounds[:sets, 0], bounds[:sets, 1]
-    draws = np.stack([np.random.default_rng(s).uniform(lo, hi, size=(n, sets)) for s in seed_list])
+    draws = np.stack([np.random.default_rng(s).uniform(lo, hi, size=(n, sets)) for s in seed_values])
     draws = np.moveaxis(draws, -1, 0)  # (sets, seeds, n): sample k of a seed is the same for any n > k
     if reading.rounding == "1mm":
         draws = round_to_mm(draws, bounds[:sets])

@@ -84,6 +84,11 @@ def test_samples_are_nested_across_counts_and_seeded():
     assert not np.array_equal(small[0][0], small[0][1])
 
 
+def test_a_negative_seed_is_an_input_error():
+    with pytest.raises(InputError, match="^seed:"):
+        uniform_samples(paper_task(), 5, -1)
+
+
 def test_an_unknown_reading_option_is_an_input_error():
     with pytest.raises(InputError, match="reading.backup"):
         Reading(backup="average")
