@@ -70,15 +70,15 @@ def observer_values(task: Task, samples: Sequence[np.ndarray], reading: Reading 
     broadcast through).
     """
     g = sensors or SensorGaussians.of(task, reading)
+    rewards = [g.reward(a, u)[..., None, :] for a, u in enumerate(samples)]  # each axis's once:
+    beliefs = [g.belief(a, u) for a, u in enumerate(samples)]  # it serves its own V and the backup
     out = []
-    for a, u in enumerate(samples):
-        b = g.belief(a, u)
+    for a, (r, b) in enumerate(zip(rewards, beliefs)):
         if a + 1 < len(samples):
-            nxt = samples[a + 1]
-            alpha_next = backup(g.reward(a + 1, nxt)[..., None, :] * g.belief(a + 1, nxt), reading)
+            alpha_next = backup(rewards[a + 1] * beliefs[a + 1], reading)
         else:
             alpha_next = np.zeros(b.shape[:-1])
-        out.append(b * (g.reward(a, u)[..., None, :] + task.gamma * alpha_next[..., None]))
+        out.append(b * (r + task.gamma * alpha_next[..., None]))
     return out
 
 
