@@ -215,7 +215,6 @@ def _set_camera(vis: "meshcat.Visualizer", scene: "meshcat.Visualizer", look_at:
 def draw_pour(vis: "meshcat.Visualizer", trajectory: PourTrajectory, task: "Task") -> None:
     """Draw the pour into ``vis`` and attach its animation (looping)."""
     import meshcat.animation as animation
-    import meshcat.geometry as g
 
     layout, waypoints = trajectory.layout, trajectory.waypoints
     scene = vis["pour"]
