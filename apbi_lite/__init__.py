@@ -1,19 +1,24 @@
 """apbi-lite: the model, algorithm and study of Adaptive Point-Based Value Iteration (APBI).
 
 The paper's continuous-state POMDP for goal-directed imitation (sections 4-5) as a small
-package: the task (Table 1), the Gaussian belief/reward/observation functions
-(Definitions 3-4), Algorithms 1-4 (literal and vectorised), exact references, and the
-sample-count study behind Table 2. The robot arm (torch, pytorch-kinematics, meshcat)
-lives in ``apbi_lite.robot`` and is imported only when used.
+package. The core is flat and named for the paper's parts: ``paper`` (its tables),
+``task`` (Table 1 as data), ``readings`` (its open choices), ``gaussian`` (Definition 4),
+``sampling`` (Definitions 1-2), ``algorithm`` and ``literal`` (Algorithms 1-4, vectorised
+and line by line), ``exact`` (dense grid and closed form), ``results`` and ``solver``.
+Each notebook group has a subpackage: ``primer`` (01), ``walkthrough`` (02-03),
+``convergence`` (04-05), ``adaptive`` (06), ``robot`` (07; torch, pytorch-kinematics and
+meshcat load only when it is used).
 """
 
 from .errors import InputError
+from .exact import closed_form
+from .paper import REPORTED_OPTIMUM, TABLE2, TABLE2_SAMPLES
 from .readings import DEFAULT, Reading
-from .solver import Solution, solve
-from .study_engine import PAPER_TABLE2, TABLE2_SAMPLES, study
+from .results import CountStats, Solution, Study, share_within
+from .solver import solve, study
 from .task import Task, load_task, paper_task, task_from_dict
 
 __all__ = [
-    "DEFAULT", "InputError", "PAPER_TABLE2", "Reading", "Solution", "TABLE2_SAMPLES", "Task",
-    "load_task", "paper_task", "solve", "study", "task_from_dict",
+    "DEFAULT", "InputError", "REPORTED_OPTIMUM", "TABLE2", "TABLE2_SAMPLES", "CountStats", "Reading", "Solution",
+    "Study", "Task", "closed_form", "load_task", "paper_task", "share_within", "solve", "study", "task_from_dict",
 ]

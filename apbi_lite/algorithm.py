@@ -17,8 +17,8 @@ line-by-line transcription this must agree with.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
@@ -37,7 +37,7 @@ class SensorGaussians:
     obs_sd: np.ndarray
 
     @classmethod
-    def of(cls, task: Task, reading: Reading = DEFAULT) -> "SensorGaussians":
+    def of(cls, task: Task, reading: Reading = DEFAULT) -> SensorGaussians:
         main, obs = task.main_array(), task.observer_array()
         mm, ms = gaussian.from_interval(main[:, 0], main[:, 1], reading.sigma_divisor)
         om, os_ = gaussian.from_interval(obs[..., 0], obs[..., 1], reading.sigma_divisor)

@@ -13,9 +13,11 @@ import sys
 
 from .adaptive import DEFAULT_BUDGET, DEFAULT_SCHEME, SCHEMES
 from .errors import InputError
+from .files import write_atomic
+from .paper import TABLE2_SAMPLES
 from .readings import DEFAULT, OPTIONS, Reading
-from .solver import METHODS, solve
-from .study_engine import TABLE2_SAMPLES, study
+from .robot import command as pour_command
+from .solver import METHODS, STUDY_METHODS, solve, study
 from .task import Task, load_task, paper_task
 
 
@@ -75,8 +77,7 @@ def _run_study(args) -> int:
     result = study(_task(args), samples=counts, seeds=args.seeds, reading=_reading(args), method=args.method,
                    scheme=args.scheme)
     if args.plot:
-        from .files import write_atomic
-        from .study_plots import convergence_figure, png_bytes
+        from .convergence.plots import convergence_figure, png_bytes  # matplotlib: only for a plot
 
         write_atomic(args.plot, png_bytes(convergence_figure(result)))
     if args.json:
@@ -118,7 +119,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--samples", type=_sample_counts, default=list(TABLE2_SAMPLES),
                    help="comma-separated sample counts (default: Table 2's)")
     p.add_argument("--seeds", type=int, default=1000, help="number of seeds, 0..K-1 (default 1000)")
-    p.add_argument("--method", choices=("uniform", "adaptive"), default="uniform", help="default: uniform")
+    p.add_argument("--method", choices=STUDY_METHODS, default="uniform", help="default: uniform")
     _add_adaptive(p, budget_type=_sample_counts)
     out = p.add_mutually_exclusive_group()
     out.add_argument("--json", action="store_true", help="print a JSON list, one object per sample count")
@@ -126,9 +127,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", metavar="FILE.png", help="also write the convergence plot")
     p.set_defaults(run=_run_study)
 
-    from .robot import command as pour_command  # builds its parser without loading torch
-
-    pour_command.add_parser(sub)
+    pour_command.add_parser(sub)  # builds its parser without loading torch
     return parser
 
 

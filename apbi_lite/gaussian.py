@@ -4,7 +4,7 @@ Every function the model uses is a normal density built from a two-valued sensor
 {P_min, P_max} (Definition 3): the mean is the interval's midpoint, the standard
 deviation follows a sigma rule (:mod:`apbi_lite.readings`). The closed forms here,
 the product of two Gaussians and a Gaussian's mass over an interval, are what the exact
-reference (:mod:`apbi_lite.references`) is built from.
+reference (:mod:`apbi_lite.exact`) is built from.
 """
 
 from __future__ import annotations

@@ -12,8 +12,8 @@ and the backup of horizon h reads horizon h - 1; horizon 1 has nothing after it.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Sequence
 
 from .readings import DEFAULT, Reading
 from .task import Task
@@ -27,7 +27,7 @@ def gaussian_function(interval: tuple[float, float], divisor: float) -> Callable
 
 
 @dataclass
-class Trace:
+class LiteralTrace:
     """What the run did, one row per call of PBViteration: h, the axis, o, the samples u,
     alpha' (Algorithm 4), R(u), b(u), alpha(u) = R + gamma alpha' (Algorithm 3),
     V(u) = b alpha (Algorithm 2), V combined over the observations so far, and V_hor[h]
@@ -37,12 +37,12 @@ class Trace:
 
 
 def apbi_literal(task: Task, samples: Sequence[Sequence[float]], reading: Reading = DEFAULT,
-                 trace: Trace | None = None) -> tuple[list[float], list[list[float]]]:
+                 trace: LiteralTrace | None = None) -> tuple[list[float], list[list[float]]]:
     """Run Algorithms 1-4 on the given samples (one list per axis).
 
     Returns the picked sample per axis and, per axis, the value V of every sample
     (combined over observations as the reading says). With ``trace`` given, each call
-    of PBViteration appends a row (see :class:`Trace`).
+    of PBViteration appends a row (see :class:`LiteralTrace`).
     """
     H = len(task.axes)
     axis = {h: task.axes[H - h] for h in range(1, H + 1)}  # horizon h -> its axis

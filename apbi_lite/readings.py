@@ -84,7 +84,7 @@ class Reading:
         """The width of a sensor interval divided by this is the standard deviation."""
         return SIGMA_DIVISORS[self.sigma]
 
-    def with_(self, **changes: str) -> "Reading":
+    def with_(self, **changes: str) -> Reading:
         """A copy with some choices changed."""
         return replace(self, **changes)
 

@@ -9,13 +9,17 @@ study of Table 2 relies on this).
 
 from __future__ import annotations
 
-from typing import Iterable
+from collections.abc import Iterable
 
 import numpy as np
 
 from .errors import InputError
 from .readings import DEFAULT, Reading
 from .task import Task
+
+#: Seeds per block in studies over many seeds: bounds memory (block x samples x
+#: observers doubles per array). A seed's results do not depend on the block it runs in.
+SEED_BLOCK = 2000
 
 
 def sampling_boundary(task: Task) -> tuple[float, float]:
@@ -79,6 +83,15 @@ def check_sample_count(n, field: str = "samples") -> int:
     return int(n)
 
 
+def check_counts(counts: Iterable[int], field: str = "samples") -> list[int]:
+    """Sample counts (or budgets: ``field``) as a study takes them: sorted, without
+    repeats, each checked by :func:`check_sample_count`, at least one."""
+    out = sorted({check_sample_count(n, field) for n in counts})
+    if not out:
+        raise InputError(field, "needs at least one count")
+    return out
+
+
 def check_seed(seed) -> int:
     """A seed is a whole number >= 0 (what ``numpy.random.default_rng`` takes)."""
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
@@ -88,7 +101,9 @@ def check_seed(seed) -> int:
 
 def seed_list(seeds: int | Iterable[int]) -> np.ndarray:
     """Seeds as a study takes them: a count K for 0..K-1, or the seeds themselves."""
-    if isinstance(seeds, (int, np.integer)) and not isinstance(seeds, bool):
+    if isinstance(seeds, bool):
+        raise InputError("seeds", f"must be a count or a list of seeds, got {seeds!r}")
+    if isinstance(seeds, (int, np.integer)):
         if seeds < 1:
             raise InputError("seeds", f"must be at least 1, got {seeds}")
         return np.arange(int(seeds))

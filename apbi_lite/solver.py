@@ -1,60 +1,34 @@
-"""One entry point for a policy: ``solve(task, method=...)``.
+"""The two entry points, ``solve`` and ``study``, and the only place that dispatches on
+the method.
 
-Methods: ``"uniform"``, APBI on uniformly drawn samples as the paper runs it (section
-4.3); ``"dense"``, APBI on a grid (the paper's "fine discretization"); ``"closed-form"``,
-the continuous optimum the sampled algorithm converges to; ``"adaptive"``, a fixed budget
-of evaluations per axis placed by an adaptive scheme (:mod:`apbi_lite.adaptive`). All return a
-:class:`Solution` whose ``policy`` maps each axis to millimetres.
+Methods of ``solve``: ``"uniform"``, APBI on uniformly drawn samples as the paper runs it
+(section 4.3); ``"dense"``, APBI on a grid (the paper's "fine discretization");
+``"closed-form"``, the continuous optimum the sampled algorithm converges to;
+``"adaptive"``, a fixed budget of evaluations per axis placed by an adaptive scheme
+(:mod:`apbi_lite.adaptive`). Each returns a :class:`~apbi_lite.results.Solution` whose
+``policy`` maps each axis to millimetres. ``study`` runs ``"uniform"`` or ``"adaptive"``
+over many seeds and returns a :class:`~apbi_lite.results.Study`.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any
+from collections.abc import Iterable, Sequence
 
 import numpy as np
 
-from .algorithm import apbi
+from .adaptive import DEFAULT_BUDGET, DEFAULT_SCHEME, solve_adaptive, study_adaptive
+from .algorithm import Picks, apbi
+from .convergence.study import uniform_study
 from .errors import InputError
+from .exact import closed_form, dense_grid
+from .paper import TABLE2_SAMPLES
 from .readings import DEFAULT, Reading
-from .references import closed_form, dense_grid
+from .results import Solution, Study
 from .sampling import check_sample_count, check_seed, uniform_samples
 from .task import Task, paper_task
 
 METHODS = ("uniform", "dense", "closed-form", "adaptive")
-
-
-@dataclass(frozen=True)
-class Solution:
-    """A policy and how it was found; ``samples`` and ``values`` (per axis, the samples
-    APBI saw and V at each) are empty for the closed form."""
-
-    task: Task
-    policy: dict[str, float]
-    method: str
-    reading: Reading
-    n_samples: int | None = None  # the samples drawn, or the adaptive budget per axis
-    seed: int | None = None
-    scheme: str | None = None  # the adaptive scheme
-    step: float | None = None
-    samples: dict[str, np.ndarray] = field(default_factory=dict)
-    values: dict[str, np.ndarray] = field(default_factory=dict)
-
-    def as_array(self) -> np.ndarray:
-        """The policy as an (axes,) array in the task's axis order."""
-        return np.array([self.policy[a] for a in self.task.axes])
-
-    def to_dict(self) -> dict[str, Any]:
-        """A JSON-ready summary (what ``apbi-lite solve --json`` prints)."""
-        return {
-            "policy": dict(self.policy),
-            "method": self.method,
-            "samples": self.n_samples,
-            "seed": self.seed,
-            "step_mm": self.step,
-            "scheme": self.scheme,
-            "reading": self.reading.to_dict(),
-        }
+STUDY_METHODS = ("uniform", "adaptive")
 
 
 def solve(task: Task | None = None, n_samples: int = 300, seed: int = 0, method: str = "uniform",
@@ -77,20 +51,26 @@ def solve(task: Task | None = None, n_samples: int = 300, seed: int = 0, method:
         optimum = closed_form(task, reading)
         return Solution(task, dict(zip(task.axes, map(float, optimum))), method, reading)
     if method == "adaptive":
-        from .adaptive import DEFAULT_BUDGET, DEFAULT_SCHEME, solve_adaptive  # lazy: adaptive imports this module
-
         return solve_adaptive(task, scheme or DEFAULT_SCHEME, DEFAULT_BUDGET if budget is None else budget, seed, reading)
     raise InputError("method", f"unknown method {method!r}; choose from {', '.join(METHODS)}")
 
 
-def _from_picks(task: Task, method: str, reading: Reading, samples, picks, **how) -> Solution:
-    return Solution(
-        task,
-        dict(zip(task.axes, map(float, picks.policy))),
-        method,
-        reading,
-        samples=dict(zip(task.axes, samples)),
-        values=dict(zip(task.axes, picks.values)),
-        **how,
-    )
+def study(task: Task | None = None, samples: Iterable[int] = TABLE2_SAMPLES, seeds: int | Iterable[int] = 1000,
+          reading: Reading = DEFAULT, method: str = "uniform", scheme: str | None = None) -> Study:
+    """Run a method for every sample count and seed (``seeds``: a count K for 0..K-1, or
+    a list): the Table 2 study over seeds (:mod:`apbi_lite.convergence.study`). With
+    ``method="adaptive"`` the counts are budgets of evaluations per axis for ``scheme``."""
+    task = task or paper_task()
+    if method == "uniform":
+        return uniform_study(task, samples, seeds, reading)
+    if method == "adaptive":
+        return study_adaptive(task, samples, seeds, scheme or DEFAULT_SCHEME, reading)
+    raise InputError("method", f"unknown method {method!r}; choose from {', '.join(STUDY_METHODS)}")
 
+
+def _from_picks(task: Task, method: str, reading: Reading, samples: Sequence[np.ndarray], picks: Picks,
+                n_samples: int | None = None, seed: int | None = None, step: float | None = None) -> Solution:
+    return Solution(
+        task, dict(zip(task.axes, map(float, picks.policy))), method, reading, n_samples=n_samples, seed=seed,
+        step=step, samples=dict(zip(task.axes, samples)), values=dict(zip(task.axes, picks.values)),
+    )

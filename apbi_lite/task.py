@@ -17,17 +17,15 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
 from .errors import InputError
-
-#: The discount factor when a task file gives none. The paper requires gamma < 1
-#: (section 2.1) but never states the value it used.
-DEFAULT_GAMMA = 0.95
+from .paper import DEFAULT_GAMMA, TABLE1
 
 Interval = tuple[float, float]
 
@@ -69,17 +67,7 @@ class Task:
 
 def paper_task() -> Task:
     """Table 1 of the paper (section 5.2): the main and three observer sensors, in mm."""
-    return task_from_dict(
-        {
-            "range": {"x": [0, 150], "y": [0, 300], "z": [0, 150]},
-            "main": {"x": [35, 44], "y": [40, 44], "z": [36, 42]},
-            "observers": [
-                {"x": [33, 40], "y": [41, 44], "z": [33, 40]},
-                {"x": [31, 47], "y": [37, 41], "z": [38, 45]},
-                {"x": [32, 42], "y": [40, 47], "z": [39, 46]},
-            ],
-        }
-    )
+    return task_from_dict(TABLE1)
 
 
 def load_task(path: str | Path) -> Task:
@@ -168,3 +156,22 @@ def _check_interval(pair: Interval, field: str, within: Interval | None = None) 
         raise InputError(field, f"has zero width ({lo:g} to {hi:g}): a sensor interval needs min < max")
     if within is not None and (lo < within[0] or hi > within[1]):
         raise InputError(field, f"[{lo:g}, {hi:g}] lies outside the range [{within[0]:g}, {within[1]:g}]")
+
+
+def with_gamma(task: Task, gamma: float) -> Task:
+    """The same task with another discount factor (the paper never states its gamma)."""
+    return task_from_dict({**task.to_dict(), "gamma": gamma})
+
+
+def reordered(task: Task, order: Sequence[str]) -> Task:
+    """The same task with the horizons decided in another order (Algorithm 1's h counts
+    down and Algorithm 4 backs up from h - 1; which axis is h = 3 the paper leaves to Fig. 3)."""
+    if sorted(order) != sorted(task.axes):
+        raise InputError("order", f"must be a permutation of {', '.join(task.axes)}, got {', '.join(order)}")
+    d = task.to_dict()
+
+    def pick(sensor: Mapping[str, Any]) -> dict[str, Any]:
+        return {a: sensor[a] for a in order}
+
+    return task_from_dict({"range": pick(d["range"]), "main": pick(d["main"]),
+                           "observers": [pick(o) for o in d["observers"]], "gamma": d["gamma"]})

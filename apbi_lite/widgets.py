@@ -7,7 +7,7 @@ the figure show in their executed state.
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 
 def slider(description: str, value: float, low: float, high: float, step: float, **kwargs):

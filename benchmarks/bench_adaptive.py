@@ -15,10 +15,9 @@ from __future__ import annotations
 
 import time
 
-from apbi_lite import solve
 from apbi_lite import adaptive as A
-from apbi_lite.references import closed_form
-
+from apbi_lite import share_within, solve
+from apbi_lite.exact import closed_form
 from benchmarks.timing import best_of
 
 SEEDS = 1000
@@ -46,8 +45,8 @@ def main() -> None:
     print(f"\nThe figure: a budget of 30 evaluations per axis, {SEEDS} seeds, share within 1 mm on every axis "
           "(per axis in brackets)")
     print(A.format_runs_at(at_30))
-    best = {name: max(A.SCHEMES, key=lambda s: A.within_every_axis(at_30[name][s].errors)) for name in at_30}
-    scores = {name: A.within_every_axis(at_30[name][A.DEFAULT_SCHEME].errors) for name in HARD}
+    best = {name: max(A.SCHEMES, key=lambda s: share_within(at_30[name][s].errors, 1.0)) for name in at_30}
+    scores = {name: share_within(at_30[name][A.DEFAULT_SCHEME].errors, 1.0) for name in HARD}
     holds = all(v >= 0.95 for v in scores.values())
     print("\nbest scheme at 30 per task: " + ", ".join(f"{n} {s}" for n, s in best.items()))
     print(f"figure ({A.DEFAULT_SCHEME}, the default scheme, >= 95% on " + ", ".join(HARD) + "): "

@@ -15,10 +15,9 @@ import numpy as np
 
 from apbi_lite import TABLE2_SAMPLES, paper_task, study
 from apbi_lite.algorithm import apbi
+from apbi_lite.exact import closed_form, dense_grid
 from apbi_lite.literal import apbi_literal
-from apbi_lite.references import closed_form, dense_grid
 from apbi_lite.sampling import uniform_samples
-
 from benchmarks.timing import best_of
 
 

@@ -11,10 +11,10 @@ belief-tree recursion ``value_function.value``, which gives the value at one bel
 from __future__ import annotations
 
 import numpy as np
-
-from apbi_lite.discrete import exact_value_iteration, pbvi, policy_tree_count, tiger, two_state_beliefs, value
-from benchmarks.timing import best_of
 from tests.test_discrete import pomdp_py_tiger
+
+from apbi_lite.primer.pomdp import exact_value_iteration, pbvi, policy_tree_count, tiger, two_state_beliefs, value
+from benchmarks.timing import best_of
 
 #: pomdp_py.ValueIteration keeps every policy tree; past this horizon it would need
 #: 3**15 = 14 348 907 trees (hours and gigabytes), so it is not run there.

@@ -9,6 +9,13 @@ import os
 import shutil
 
 import pytest
+from hypothesis import settings
+
+# In CI the property tests draw the same examples every run: a red build is then a
+# regression, not a new random draw (locally they keep exploring).
+settings.register_profile("ci", derandomize=True)
+if os.environ.get("CI"):
+    settings.load_profile("ci")
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",

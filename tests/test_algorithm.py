@@ -10,7 +10,8 @@ from hypothesis import strategies as st
 
 from apbi_lite import gaussian
 from apbi_lite.algorithm import apbi, observer_values
-from apbi_lite.literal import Trace, apbi_literal
+from apbi_lite.exact import axis_objectives
+from apbi_lite.literal import LiteralTrace, apbi_literal
 from apbi_lite.readings import DEFAULT, OPTIONS, Reading
 from apbi_lite.sampling import uniform_samples
 from apbi_lite.solver import solve
@@ -53,7 +54,7 @@ def test_the_last_axis_has_no_backup():
 
 
 def test_trace_records_every_horizon_and_observation():
-    trace = Trace()
+    trace = LiteralTrace()
     apbi_literal(paper_task(), [[30.0, 40.0]] * 3, DEFAULT, trace)
     assert [(r["h"], r["axis"], r["o"]) for r in trace.rows] == [
         (h, "xyz"[3 - h], o) for o in range(3) for h in (3, 2, 1)]
@@ -90,7 +91,11 @@ def test_moving_every_interval_moves_the_optimum_by_the_same_amount(task, shift,
         moved["range"][a] = [v + shift for v in moved["range"][a]]
     before = solve(task, method="closed-form", reading=reading).as_array()
     after = solve(task_from_dict(moved), method="closed-form", reading=reading).as_array()
-    np.testing.assert_allclose(after, before + shift, atol=1e-6)
+    # shifted back, the moved task's optimum is an optimum of the original: as high as its own
+    # (where two peaks tie exactly, round-off may pick either, so positions alone would not do)
+    for mixtures, b, a in zip(axis_objectives(task, reading), before, after - shift):
+        best = max(m(b) for m in mixtures)
+        assert max(m(a) for m in mixtures) == pytest.approx(best, rel=1e-9)
 
 
 @settings(max_examples=40, deadline=None)

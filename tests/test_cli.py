@@ -11,8 +11,6 @@ import numpy as np
 import pytest
 
 from apbi_lite import paper_task, solve
-
-
 from apbi_lite.cli import main
 
 
@@ -65,10 +63,10 @@ def test_study_text_json_and_csv():
 
 def test_adaptive_solve_and_study():
     out = json.loads(run("solve", "--method", "adaptive", "--scheme", "cem", "--budget", 40, "--seed", 2, "--json").stdout)
-    assert out["method"] == "adaptive" and out["scheme"] == "cem" and out["samples"] == 40
+    assert out["method"] == "adaptive" and out["scheme"] == "cem" and out["budget"] == 40 and out["samples"] is None
     assert out["policy"] == solve(method="adaptive", scheme="cem", budget=40, seed=2).policy
     records = json.loads(run("study", "--method", "adaptive", "--budget", "10,30", "--seeds", 50, "--json").stdout)
-    assert [r["samples"] for r in records] == [10, 30]
+    assert [r["budget"] for r in records] == [10, 30] and all("samples" not in r for r in records)
     assert {"median_error_mm", "p95_error_mm", "within_1mm", "within_2mm"} <= set(records[0])
     assert records[1]["within_1mm"] >= records[0]["within_1mm"]
     assert "Budget" in run("study", "--method", "adaptive", "--seeds", 20).stdout

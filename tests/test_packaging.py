@@ -4,6 +4,7 @@ package stays light (no torch, meshcat or matplotlib until they are used)."""
 import re
 import subprocess
 import sys
+
 import pytest
 
 tomllib = pytest.importorskip("tomllib")  # Python 3.11+; the package itself needs none of this

@@ -2,9 +2,9 @@
 
 import numpy as np
 
-from apbi_lite import PAPER_TABLE2, paper_task, solve, study
+from apbi_lite import TABLE2, paper_task, solve, study
+from apbi_lite.exact import dense_grid
 from apbi_lite.readings import DEFAULT
-from apbi_lite.references import dense_grid
 
 PAPER_OPTIMUM = np.array([37, 43, 40])
 
@@ -13,9 +13,17 @@ def round_half_up(v):
     return np.floor(np.asarray(v) + 0.5)
 
 
-def test_table_2_transcription():
-    assert list(PAPER_TABLE2) == [20, 40, 50, 54, 60, 80, 100, 150, 300]
-    assert PAPER_TABLE2[54] == (39, 41, 40) and PAPER_TABLE2[300] == (37, 43, 40) and PAPER_TABLE2[20] == (32, 32, 32)
+def test_table_1_transcription():
+    task = paper_task()
+    assert task.main == {"x": (35, 44), "y": (40, 44), "z": (36, 42)}
+    assert task.observers[1] == {"x": (31, 47), "y": (37, 41), "z": (38, 45)}
+    assert task.ranges["y"] == (0, 300) and task.gamma == 0.95
+
+
+def test_table_2_and_the_reported_optimum_transcription():
+    assert REPORTED_OPTIMUM == (37, 43, 40)
+    assert list(TABLE2) == [20, 40, 50, 54, 60, 80, 100, 150, 300]
+    assert TABLE2[54] == (39, 41, 40) and TABLE2[300] == (37, 43, 40) and TABLE2[20] == (32, 32, 32)
 
 
 def test_the_continuous_optimum_rounds_to_the_papers_optimum():

@@ -7,12 +7,12 @@ of :func:`apbi_lite.adaptive.search_cem` draws from.
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
 from ..adaptive import cem_refit
-from .checking import Feedback, run_check
+from .checking import Feedback, first_mistake, run_check
 
 CemUpdate = Callable[[np.ndarray, np.ndarray, int], tuple[float, float]]
 
@@ -68,9 +68,9 @@ def check_cem_update(answer: CemUpdate) -> Feedback:
                 return [f"{name}: return two numbers (mean, sd), got {got!r}"]
             if np.allclose([mean, sd], expected, atol=1e-9):
                 continue
-            for mistake, message in _MISTAKES:
-                if np.allclose([mean, sd], mistake(points, values, n), atol=1e-9):
-                    return [f"{name}: {message}"]
+            why = first_mistake([mean, sd], _MISTAKES, (points, values, n), lambda a, b: np.allclose(a, b, atol=1e-9))
+            if why:
+                return [f"{name}: {why}"]
             return [f"{name}: expected mean {expected[0]:.4f} mm, sd {expected[1]:.4f} mm; "
                     f"got mean {mean:.4f}, sd {sd:.4f}"]
         return []

@@ -9,8 +9,9 @@ reported as "not done yet", an exception in the answer as what it raised.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Any
 
 
 @dataclass
@@ -48,3 +49,15 @@ def run_check(exercise: str, compare: Callable[[], list[str]], passed_note: str 
     if problems:
         return Feedback(exercise, True, False, problems)
     return Feedback(exercise, True, True, [passed_note] if passed_note else [])
+
+
+def first_mistake(got: Any, mistakes: Sequence[tuple[Callable[..., Any], str]], args: tuple,
+                  matches: Callable[[Any, Any], bool]) -> str | None:
+    """The message of the first known mistake whose answer on ``args`` the student's
+    ``got`` matches (``matches(got, wrong)``), or None if it is none of them. A mistake
+    that returns None does not apply to these arguments."""
+    for mistake, message in mistakes:
+        wrong = mistake(*args)
+        if wrong is not None and matches(got, wrong):
+            return message
+    return None

@@ -6,7 +6,7 @@ gamma, the mean instead of the sum, ...)."""
 from __future__ import annotations
 
 import math
-from typing import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -14,7 +14,7 @@ from .. import gaussian
 from ..algorithm import SensorGaussians, apbi, combine, observer_values
 from ..readings import DEFAULT, SIGMA_DIVISORS
 from ..task import Task, paper_task, task_from_dict
-from .checking import Feedback, run_check
+from .checking import Feedback, first_mistake, run_check
 
 #: Notebook 03, exercise 1: the shared sample set whose picks the student predicts (mm).
 PREDICTION_SAMPLES = (34.0, 37.0, 40.0, 43.0, 46.0)
@@ -195,9 +195,9 @@ def check_calc_val(answer: CalcValAnswer) -> Feedback:
                 return [f"{name}: return one number, alpha(u); yours has shape {np.shape(got)}"]
             if _close(got, expected):
                 continue
-            for mistake, message in _CALC_VAL_MISTAKES:
-                if _close(got, mistake(u, R, gamma, U, Rn, Zn)):
-                    return [f"{name}: {message}"]
+            why = first_mistake(got, _CALC_VAL_MISTAKES, (u, R, gamma, U, Rn, Zn), _close)
+            if why:
+                return [f"{name}: {why}"]
             return [f"{name}: expected alpha(u) = {expected:.6g}, got {float(got):.6g}"]
         return []
 

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
-from ..discrete import DiscretePOMDP, belief_update, tiger
-from .checking import Feedback, run_check
+from ..primer.pomdp import DiscretePOMDP, belief_update, tiger
+from .checking import Feedback, first_mistake, run_check
 
 BeliefUpdate = Callable[[DiscretePOMDP, np.ndarray, int, int], np.ndarray]
 
@@ -39,7 +39,7 @@ _MISTAKES: list[tuple[Callable[[DiscretePOMDP, np.ndarray, int, int], np.ndarray
 
 def check_belief_update(answer: BeliefUpdate) -> Feedback:
     """Check ``answer(model, b, a, o)``, which should return b_o^a as an array, against
-    :func:`apbi_lite.discrete.belief_update` on Tiger and on a three-state model."""
+    :func:`apbi_lite.primer.pomdp.belief_update` on Tiger and on a three-state model."""
     tiger_model, drifting = tiger(), _drifting_model()
     cases = [
         ("Tiger, b = (0.5, 0.5), listen, hear-left", tiger_model, np.array([0.5, 0.5]), 2, 0),
@@ -59,10 +59,10 @@ def check_belief_update(answer: BeliefUpdate) -> Feedback:
             if abs(got.sum() - 1) > 1e-9 and np.allclose(got / got.sum(), expected, atol=1e-9):
                 return [f"{name}: right direction, but it sums to {got.sum():.4g}: "
                         "divide by Pr(o | b, a) so that it sums to 1"]
-            for mistake, message in _MISTAKES:
-                wrong = mistake(model, b, a, o)
-                if np.allclose(got, wrong / wrong.sum(), atol=1e-9):
-                    return [f"{name}: {message}"]
+            why = first_mistake(got, _MISTAKES, (model, b, a, o),
+                                lambda got, wrong: np.allclose(got, wrong / wrong.sum(), atol=1e-9))
+            if why:
+                return [f"{name}: {why}"]
             return [f"{name}: expected {np.round(expected, 4)}, got {np.round(got, 4)}"]
         return []
 

@@ -3,18 +3,17 @@
 from __future__ import annotations
 
 import math
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
+from ..convergence.study import uniform_study
+from ..exact import closed_form
 from ..gaussian import from_interval
 from ..readings import DEFAULT, SIGMA_DIVISORS
-from ..references import closed_form
 from ..sampling import uniform_samples
-from ..study_engine import study
-from ..survey import with_gamma
-from ..task import paper_task
-from .checking import Feedback, run_check
+from ..task import paper_task, with_gamma
+from .checking import Feedback, first_mistake, run_check
 
 # --- Notebook 04, exercise 1: the standard deviation under a sigma rule --------------
 
@@ -48,10 +47,9 @@ def check_sigma(answer: Callable[[float, float, str], float]) -> Feedback:
                 got = float(answer(lo, hi, rule))
                 if math.isclose(got, expected, rel_tol=1e-9):
                     continue
-                for mistake, message in _SIGMA_MISTAKES:
-                    wrong = mistake(lo, hi, rule)
-                    if wrong is not None and math.isclose(got, wrong, rel_tol=1e-9):
-                        return [f"rule '{rule}', interval [{lo:g}, {hi:g}] mm: {message.format(rule=rule)}"]
+                why = first_mistake(got, _SIGMA_MISTAKES, (lo, hi, rule), lambda a, b: math.isclose(a, b, rel_tol=1e-9))
+                if why:
+                    return [f"rule '{rule}', interval [{lo:g}, {hi:g}] mm: {why.format(rule=rule)}"]
                 return [f"rule '{rule}', interval [{lo:g}, {hi:g}] mm: expected {expected:.4f} mm "
                         f"(width / {divisor:.4g}), got {got:.4f}"]
         return []
@@ -154,8 +152,8 @@ _SHARE_MISTAKES: list[tuple[Callable[[np.ndarray, np.ndarray, float], float], st
 def check_share_within(answer: Callable[[np.ndarray, np.ndarray, float], float]) -> Feedback:
     """Check ``answer(picks, optimum, mm)``: the share of seeds (rows of ``picks``,
     (seeds, axes) mm) within ``mm`` of ``optimum`` on every axis, as
-    :meth:`apbi_lite.study_engine.CountStats.within` computes it."""
-    result = study(paper_task(), samples=[54, 300], seeds=1000)
+    :meth:`apbi_lite.results.CountStats.within` computes it."""
+    result = uniform_study(paper_task(), samples=[54, 300], seeds=1000)
     whole = np.array([37.0, 43.0, 40.0])
     # errors (2, 0, 0), (1.5, 1.5, 0), (1.5, 1.5, 1.5), (3, 0, 0), (-3, 0, 0): each misreading counts differently
     edge = whole + np.array([[2.0, 0, 0], [1.5, 1.5, 0], [1.5, 1.5, 1.5], [3.0, 0, 0], [-3.0, 0, 0]])
@@ -171,10 +169,10 @@ def check_share_within(answer: Callable[[np.ndarray, np.ndarray, float], float])
             got = float(answer(picks.copy(), optimum.copy(), mm))
             if math.isclose(got, expected, abs_tol=1e-12):
                 continue
-            for mistake, message in _SHARE_MISTAKES:
-                if not math.isclose(mistake(picks, optimum, mm), expected, abs_tol=1e-12) and \
-                        math.isclose(got, mistake(picks, optimum, mm), abs_tol=1e-12):
-                    return [f"{name}: {message}"]
+            why = first_mistake(got, _SHARE_MISTAKES, (picks, optimum, mm),  # a mistake that happens to be right is no mistake
+                                lambda a, b: not math.isclose(b, expected, abs_tol=1e-12) and math.isclose(a, b, abs_tol=1e-12))
+            if why:
+                return [f"{name}: {why}"]
             return [f"{name}: expected {expected:.4f}, got {got:.4f}"]
         return []
 
@@ -224,9 +222,9 @@ def check_hit_probability(answer: Callable[..., float]) -> Feedback:
             got = float(answer(n, mm=mm, width=150.0))
             if math.isclose(got, expected, rel_tol=1e-9):
                 continue
-            for mistake, message in _HIT_MISTAKES:
-                if math.isclose(got, mistake(n, mm, 150.0), rel_tol=1e-9):
-                    return [f"n = {n}, within {mm:g} mm: {message}"]
+            why = first_mistake(got, _HIT_MISTAKES, (n, mm, 150.0), lambda a, b: math.isclose(a, b, rel_tol=1e-9))
+            if why:
+                return [f"n = {n}, within {mm:g} mm: {why}"]
             return [f"n = {n}, within {mm:g} mm: expected {expected:.4f}, got {got:.4f}"]
         return []
 

@@ -13,11 +13,16 @@ import json
 from pathlib import Path
 
 from apbi_lite.errors import InputError
-from apbi_lite.solver import METHODS
+from apbi_lite.files import write_atomic
+from apbi_lite.robot.scene import pour_page
+from apbi_lite.robot.trajectory import plan_pour
+from apbi_lite.solver import METHODS, solve
+from apbi_lite.task import load_task, paper_task
+
 DEFAULT_OUT = "pour.html"
 
 
-def add_parser(subparsers: "argparse._SubParsersAction") -> argparse.ArgumentParser:
+def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Add ``pour [TASK.json] [--samples N] [--seed S] [--method M] [--out FILE.html] [--json]``."""
     p = subparsers.add_parser(
         "pour", help="carry the policy out with the arm: where the water lands, and the animation",
@@ -37,12 +42,6 @@ def add_parser(subparsers: "argparse._SubParsersAction") -> argparse.ArgumentPar
 def pour_report(task_path: str | None, samples: int, seed: int, method: str, out: str | Path) -> dict:
     """Solve, plan, write the page atomically (only once everything succeeded) and return
     the figures ``pour --json`` prints."""
-    from apbi_lite.files import write_atomic
-    from apbi_lite.robot.scene import pour_page
-    from apbi_lite.robot.trajectory import plan_pour
-    from apbi_lite.solver import solve
-    from apbi_lite.task import load_task, paper_task
-
     task = load_task(task_path) if task_path else paper_task()
     if set(task.axes) != {"x", "y", "z"}:
         raise InputError("task", f"the pour needs the axes x, y, z (the lip position); this task has {', '.join(task.axes)}")

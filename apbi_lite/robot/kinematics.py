@@ -59,7 +59,7 @@ def on_one_torch_thread(function: Callable) -> Callable:
 
 
 @lru_cache(maxsize=1)
-def arm_chain() -> "pk.SerialChain":
+def arm_chain() -> pk.SerialChain:
     """The serial chain shoulder (DH frame 0) -> flange (DH frame 7), float64."""
     import pytorch_kinematics as pk
     import torch
@@ -69,7 +69,7 @@ def arm_chain() -> "pk.SerialChain":
 
 
 @lru_cache(maxsize=1)
-def robot_chain() -> "pk.Chain":
+def robot_chain() -> pk.Chain:
     """The whole URDF tree (base, arm, hand, glass frame), for drawing every link."""
     import pytorch_kinematics as pk
     import torch

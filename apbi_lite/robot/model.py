@@ -66,6 +66,22 @@ def _root() -> ET.Element:
     return ET.fromstring(urdf_text())
 
 
+def _child(element: ET.Element, tag: str) -> ET.Element:
+    """The first ``tag`` child of a URDF element; the shipped file always has it."""
+    found = element.find(tag)
+    if found is None:
+        raise ValueError(f"{URDF_RESOURCE}: <{element.tag} name={element.get('name')!r}> has no <{tag}>")
+    return found
+
+
+def _attribute(element: ET.Element, name: str) -> str:
+    """A URDF element's attribute; the shipped file always has it."""
+    value = element.get(name)
+    if value is None:
+        raise ValueError(f"{URDF_RESOURCE}: <{element.tag}> has no {name!r} attribute")
+    return value
+
+
 def _floats(text: str | None, default: tuple[float, ...]) -> np.ndarray:
     return np.array([float(v) for v in text.split()]) if text else np.array(default, dtype=float)
 
@@ -94,7 +110,7 @@ def _origin(element: ET.Element) -> np.ndarray:
 
 def _joint_limits(names: tuple[str, ...]) -> np.ndarray:
     joints = {j.get("name"): j for j in _root().iter("joint")}
-    return np.array([[float(joints[n].find("limit").get(k)) for k in ("lower", "upper")] for n in names])
+    return np.array([[float(_attribute(_child(joints[n], "limit"), k)) for k in ("lower", "upper")] for n in names])
 
 
 def _proximal_limit() -> float:
@@ -123,28 +139,32 @@ class Shape:
 def link_shapes() -> tuple[Shape, ...]:
     """Every <visual> of every link in the URDF (pytorch-kinematics keeps only the first)."""
     root = _root()
-    colours = {m.get("name"): m.find("color").get("rgba") for m in root.iter("material") if m.find("color") is not None}
+    colours = {_attribute(m, "name"): _attribute(_child(m, "color"), "rgba")
+               for m in root.iter("material") if m.find("color") is not None}
     shapes = []
     for link in root.iter("link"):
         for visual in link.iter("visual"):
-            geometry = next(iter(visual.find("geometry")))
+            geometry = next(iter(_child(visual, "geometry")))
+            size: tuple[float, ...]
             if geometry.tag == "box":
                 size = tuple(_floats(geometry.get("size"), ()))
             elif geometry.tag == "cylinder":
-                size = (float(geometry.get("radius")), float(geometry.get("length")))
+                size = (float(_attribute(geometry, "radius")), float(_attribute(geometry, "length")))
             elif geometry.tag == "sphere":
-                size = (float(geometry.get("radius")),)
+                size = (float(_attribute(geometry, "radius")),)
             else:
                 raise ValueError(f"{URDF_RESOURCE}: link {link.get('name')} has unsupported geometry {geometry.tag}")
-            material = visual.find("material")
-            rgba = material.find("color").get("rgba") if material.find("color") is not None else colours[material.get("name")]
-            shapes.append(Shape(link.get("name"), geometry.tag, size, _origin(visual), tuple(_floats(rgba, ()))))
+            material = _child(visual, "material")
+            colour = material.find("color")
+            rgba = _attribute(colour, "rgba") if colour is not None else colours[_attribute(material, "name")]
+            r, g, b, alpha = _floats(rgba, ())
+            shapes.append(Shape(_attribute(link, "name"), geometry.tag, size, _origin(visual), (r, g, b, alpha)))
     return tuple(shapes)
 
 
 def fixed_offset(child_link: str) -> np.ndarray:
     """The 4x4 origin of the joint whose child is ``child_link`` (in its parent's frame)."""
-    joint = next(j for j in _root().iter("joint") if j.find("child").get("link") == child_link)
+    joint = next(j for j in _root().iter("joint") if _attribute(_child(j, "child"), "link") == child_link)
     return _origin(joint)
 
 

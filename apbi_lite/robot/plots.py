@@ -20,7 +20,7 @@ if TYPE_CHECKING:
 SENSOR_STYLE = {"main": ("tab:red", "main sensor (the demonstrator)"), "observer": ("tab:blue", "observer sensors")}
 
 
-def joint_angle_figure(trajectory: PourTrajectory) -> "Figure":
+def joint_angle_figure(trajectory: PourTrajectory) -> Figure:
     """Joints 1-7 (deg) over the pour's time (s), their limits dashed, phases marked."""
     import matplotlib.pyplot as plt
 
@@ -47,7 +47,7 @@ def _policy_mm(trajectory: PourTrajectory, world: np.ndarray) -> np.ndarray:
     return (np.asarray(world) - trajectory.layout.policy_origin()) * 1000.0
 
 
-def landing_figure(pours: dict[str, PourTrajectory], task: "Task") -> "Figure":
+def landing_figure(pours: dict[str, PourTrajectory], task: Task) -> Figure:
     """Top (x-y) and side (x-z) views in the policy frame (mm): the target glass, Table 1's
     sensor intervals, and for each named pour the lip, the stream and where it lands."""
     import matplotlib.pyplot as plt

@@ -55,7 +55,7 @@ def live_servers() -> list[int]:
 
 
 @contextlib.contextmanager
-def visualizer() -> Iterator["meshcat.Visualizer"]:
+def visualizer() -> Iterator[meshcat.Visualizer]:
     """A meshcat Visualizer whose server subprocess is killed, and whose socket is
     closed, when the block ends, however it ends. Its banner (the URL) is not printed."""
     import meshcat
@@ -101,7 +101,7 @@ def _translation(xyz) -> np.ndarray:
     return pose
 
 
-def _add_robot(vis: "meshcat.Visualizer") -> list[str]:
+def _add_robot(vis: meshcat.Visualizer) -> list[str]:
     """Every URDF <visual>, under one node per link; returns the link names drawn."""
     import meshcat.geometry as g
 
@@ -116,7 +116,7 @@ def _add_robot(vis: "meshcat.Visualizer") -> list[str]:
     return links
 
 
-def _add_furniture(vis: "meshcat.Visualizer", table_top: float) -> None:
+def _add_furniture(vis: meshcat.Visualizer, table_top: float) -> None:
     """The table (top at ``table_top``, with legs) and the pedestal under the arm's base."""
     import meshcat.geometry as g
 
@@ -133,7 +133,7 @@ def _add_furniture(vis: "meshcat.Visualizer", table_top: float) -> None:
     vis["pedestal"].set_transform(_translation([0.0, 0.0, floor / 2]))
 
 
-def _add_glass(vis: "meshcat.Visualizer", name: str, fill: float) -> None:
+def _add_glass(vis: meshcat.Visualizer, name: str, fill: float) -> None:
     """A glass (frame at mid-height on its axis) with a water column whose height is the
     ``level`` node's z scale: 1 = ``FILL`` of the glass."""
     import meshcat.geometry as g
@@ -150,7 +150,7 @@ def _add_glass(vis: "meshcat.Visualizer", name: str, fill: float) -> None:
     level.set_property("scale", [1.0, 1.0, max(fill, HIDDEN)])
 
 
-def _add_sensors(vis: "meshcat.Visualizer", task: "Task", origin: np.ndarray) -> None:
+def _add_sensors(vis: meshcat.Visualizer, task: Task, origin: np.ndarray) -> None:
     """Table 1's intervals as translucent boxes in the policy frame: main sensor first."""
     import meshcat.geometry as g
 
@@ -163,7 +163,7 @@ def _add_sensors(vis: "meshcat.Visualizer", task: "Task", origin: np.ndarray) ->
         node.set_transform(_translation(origin + (low + high) / 2))
 
 
-def _add_policy_frame(vis: "meshcat.Visualizer", task: "Task", origin: np.ndarray, lip: np.ndarray) -> None:
+def _add_policy_frame(vis: meshcat.Visualizer, task: Task, origin: np.ndarray, lip: np.ndarray) -> None:
     """The policy frame's axes at its origin, its range as a wireframe box, the pour point."""
     import meshcat.geometry as g
 
@@ -177,7 +177,7 @@ def _add_policy_frame(vis: "meshcat.Visualizer", task: "Task", origin: np.ndarra
     vis["policy"]["pour point"].set_transform(_translation(lip))
 
 
-def _add_stream(vis: "meshcat.Visualizer", trajectory: PourTrajectory) -> np.ndarray | None:
+def _add_stream(vis: meshcat.Visualizer, trajectory: PourTrajectory) -> np.ndarray | None:
     """Drops along the stream, under one node shown only while pouring; if the water misses
     the glass it runs on to the table, where a puddle grows. Returns the puddle's centre."""
     import meshcat.geometry as g
@@ -199,7 +199,7 @@ def _add_stream(vis: "meshcat.Visualizer", trajectory: PourTrajectory) -> np.nda
     return points[-1]
 
 
-def _set_camera(vis: "meshcat.Visualizer", scene: "meshcat.Visualizer", look_at: np.ndarray) -> None:
+def _set_camera(vis: meshcat.Visualizer, scene: meshcat.Visualizer, look_at: np.ndarray) -> None:
     """Aim the camera at ``look_at`` (world). This viewer's orbit controls always look at
     the origin, so the scene is shifted to put ``look_at`` there."""
     scene.set_transform(_translation(-look_at))
@@ -212,7 +212,7 @@ def _set_camera(vis: "meshcat.Visualizer", scene: "meshcat.Visualizer", look_at:
 
 
 @on_one_torch_thread
-def draw_pour(vis: "meshcat.Visualizer", trajectory: PourTrajectory, task: "Task") -> None:
+def draw_pour(vis: meshcat.Visualizer, trajectory: PourTrajectory, task: Task) -> None:
     """Draw the pour into ``vis`` and attach its animation (looping)."""
     import meshcat.animation as animation
 
@@ -257,7 +257,7 @@ def draw_pour(vis: "meshcat.Visualizer", trajectory: PourTrajectory, task: "Task
     vis.set_animation(anim, play=True, repetitions=1000)
 
 
-def pour_page(trajectory: PourTrajectory, task: "Task") -> str:
+def pour_page(trajectory: PourTrajectory, task: Task) -> str:
     """The animated pour as one self-contained HTML page (viewer script inlined, no server)."""
     with visualizer() as vis:
         draw_pour(vis, trajectory, task)

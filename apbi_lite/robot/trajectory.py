@@ -42,7 +42,13 @@ from apbi_lite.robot.kinematics import (
     within_limits,
 )
 from apbi_lite.robot.model import (
-    GLASS_HEIGHT, GLASS_LINK, GLASS_RADIUS, JOINT_LIMITS, SHOULDER_LINK, fixed_offset, grasp_closure,
+    GLASS_HEIGHT,
+    GLASS_LINK,
+    GLASS_RADIUS,
+    JOINT_LIMITS,
+    SHOULDER_LINK,
+    fixed_offset,
+    grasp_closure,
 )
 from apbi_lite.robot.water import Outcome, outcome
 
@@ -161,7 +167,7 @@ def plan_waypoints(layout: Layout, lip: np.ndarray) -> Waypoints:
     rows: list[tuple] = [(0.0, keys[0].phase, keys[0].centre, keys[0].tilt, keys[0].back, keys[0].closure, 0.0)]
     time, poured = 0.0, 0.0
     for before, after in zip(keys, keys[1:]):
-        distance = max(np.linalg.norm(after.centre - before.centre), abs(after.back - before.back))
+        distance = max(float(np.linalg.norm(after.centre - before.centre)), abs(after.back - before.back))
         turn = abs(after.tilt - before.tilt)
         steps = max(1, math.ceil(distance / layout.linear_step), math.ceil(turn / math.radians(layout.tilt_step_deg)))
         duration = after.duration or max(distance / layout.linear_speed, math.degrees(turn) / layout.tilt_speed_deg)

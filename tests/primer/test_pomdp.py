@@ -37,12 +37,27 @@ from pomdp_py.algorithms.value_function import value as belief_tree_value
 from pomdp_py.problems.tiger import tiger_problem as pomdp_py_tiger_example
 from pomdp_py.utils import templates
 
-from apbi_lite import discrete_plots
-from apbi_lite.discrete import (DiscretePOMDP, belief_update, exact_backup, exact_horizons, exact_value_iteration,
-                                expand_beliefs, follow_history, observation_probabilities, pbvi, policy_tree_count,
-                                prune, tiger, two_state_beliefs, value, value_gap)
 from apbi_lite.errors import InputError
 from apbi_lite.exercises import check_belief_update
+from apbi_lite.primer import plots, tables
+from apbi_lite.primer.pomdp import (
+    DiscretePOMDP,
+    belief_update,
+    exact_backup,
+    exact_horizons,
+    exact_value_iteration,
+    expand_beliefs,
+    follow_history,
+    observation_probabilities,
+    pbvi,
+    pbvi_comparison,
+    policy_tree_count,
+    prune,
+    tiger,
+    two_state_beliefs,
+    value,
+    value_gap,
+)
 
 # --- the pomdp-py peer -------------------------------------------------------------
 
@@ -394,10 +409,10 @@ def test_history_and_horizon_tables_print_the_model_s_numbers():
     model = tiger()
     history = [("listen", "hear-left"), ("open-right", "hear-left")]
     beliefs, heard = follow_history(model, [0.5, 0.5], history)
-    rows = _rows(discrete_plots.history_table(model, history, beliefs, heard), 2)
+    rows = _rows(tables.history_table(model, history, beliefs, heard), 2)
     assert rows == [["listen", "hear-left", "0.5000", "0.8500"], ["open-right", "hear-left", "0.5000", "0.5000"]]
     steps = exact_horizons(model, 3)
-    rows = _rows(discrete_plots.horizon_table(model, steps), 1)
+    rows = _rows(tables.horizon_table(model, steps), 1)
     assert [int(r[1]) for r in rows] == [len(alphas) for alphas, _ in steps]
     assert [r[2] for r in rows] == ["3", "27", "2,187"]
     np.testing.assert_allclose([float(r[3]) for r in rows], [-1, -1.95, 2.3098], atol=5e-5)
@@ -407,13 +422,13 @@ def test_history_and_horizon_tables_print_the_model_s_numbers():
 def test_pbvi_tables_agree_with_pbvi_itself():
     model, b0 = tiger(), np.array([0.5, 0.5])
     exact = exact_value_iteration(model, 3)
-    rows = _rows(discrete_plots.pbvi_grid_table(model, 3, [2, 11]), 2)
+    rows = _rows(tables.pbvi_grid_table(model, 3, [2, 11]), 2)
     for n, row in zip((2, 11), rows):
         approx = pbvi(model, two_state_beliefs(np.linspace(0, 1, n)), 3)
         assert int(row[0]) == n and int(row[1]) == len(approx)
         assert float(row[2]) == pytest.approx(value(exact, b0) - value(approx, b0), abs=5e-5)
         assert row[-1] == "no"
-    rows = _rows(discrete_plots.pbvi_expansion_table(model, 3, 2), 1)
+    rows = _rows(tables.pbvi_expansion_table(model, 3, 2), 1)
     assert [int(r[0]) for r in rows] == [0, 1, 2]
     assert [int(r[1]) for r in rows] == [len(expand_beliefs(model, b0, k)) for k in range(3)]
     assert float(rows[-1][2]) == pytest.approx(value(pbvi(model, b0, 3, expansions=2), b0), abs=5e-5)
@@ -422,9 +437,9 @@ def test_pbvi_tables_agree_with_pbvi_itself():
 def test_gap_intervals_names_where_an_approximation_falls_short():
     model = tiger()
     exact = exact_value_iteration(model, 2)
-    assert discrete_plots.gap_intervals(model, exact, exact).startswith("no gap")
+    assert tables.gap_intervals(model, exact, exact).startswith("no gap")
     listen_only = np.array([[-1.0 - 0.95, -1.0 - 0.95]])  # listen twice, whatever the belief
-    text = discrete_plots.gap_intervals(model, exact, listen_only)
+    text = tables.gap_intervals(model, exact, listen_only)
     # listening twice is optimal in the middle only: the gap covers both ends of [0, 1]
     spans = [tuple(map(float, m)) for m in re.findall(r"\[([\d.]+), ([\d.]+)\]", text)]
     assert len(spans) == 2 and spans[0][0] == 0.0 and spans[1][1] == 1.0
@@ -434,25 +449,25 @@ def test_gap_intervals_names_where_an_approximation_falls_short():
 def test_notebook_01_figures_are_labelled():
     model = tiger()
     try:
-        fig = discrete_plots.plot_horizons(model, exact_horizons(model, 2))
+        fig = plots.plot_horizons(model, exact_horizons(model, 2))
         assert [ax.get_title() for ax in fig.axes] == ["horizon 1: 3 alpha-vectors", "horizon 2: 5 alpha-vectors"]
         assert all(ax.get_xlabel() == "b(tiger-left)" for ax in fig.axes)
         assert fig.axes[0].get_ylabel() == "expected discounted reward"
         assert len(fig.legends[0].get_texts()) == 4  # three first actions and the value
-        fig = discrete_plots.plot_pbvi_comparison(model, 3, grid_size=3, rounds=2)
+        fig = plots.plot_pbvi_comparison(model, pbvi_comparison(model, 3, grid_size=3, rounds=2))
         assert [ax.get_title() for ax in fig.axes] == ["3 evenly spaced beliefs, horizon 3",
                                                        "4 beliefs reached from (0.5, 0.5), horizon 3"]
         beliefs, _ = follow_history(model, [0.5, 0.5], [("listen", "hear-left")])
-        fig = discrete_plots.plot_beliefs_on_simplex(model, beliefs, ["listen / hear-left"])
+        fig = plots.plot_beliefs_on_simplex(model, beliefs, ["listen / hear-left"])
         assert fig.axes[0].get_xlabel() == "b(tiger-left)" and fig.axes[1].get_ylabel() == "b(tiger-left)"
         with pytest.raises(InputError, match="two states"):
-            discrete_plots.plot_pbvi_comparison(random_model(0), 2)
+            pbvi_comparison(random_model(0), 2)
     finally:
         plt.close("all")
 
 
 def test_model_tables_lists_every_array():
-    text = discrete_plots.model_tables(tiger())
+    text = tables.model_tables(tiger())
     assert text.count("T[") == text.count("Z[") == 3 and text.endswith("gamma = 0.95")
     assert "tiger-left          -100          10          -1" in text
 

@@ -5,13 +5,13 @@ import math
 
 import numpy as np
 import pytest
+from test_kinematics import LIMITS, dh_flange
 
 import apbi_lite
 from apbi_lite.errors import InputError
 from apbi_lite.robot import Layout, UnreachablePoseError, plan_pour
 from apbi_lite.robot.plots import joint_angle_figure, landing_figure, outcome_table
 from apbi_lite.robot.water import GRAVITY, STREAM_SPEED, outcome
-from test_robot_kinematics import LIMITS, dh_flange
 
 SHOULDER_HEIGHT = 0.346  # DH frame 0 above the base plate
 GRASP = 0.12  # the glass axis, out along the flange z

@@ -2,12 +2,18 @@
 DH table and joint limits typed in again here, a numpy DH chain, finite differences."""
 
 import math
+
 import numpy as np
 import pytest
 
 from apbi_lite.errors import InputError
 from apbi_lite.robot import (
-    JOINT_LIMITS, forward_kinematics, inverse_kinematics, jacobian, pose_error_vector, pose_errors,
+    JOINT_LIMITS,
+    forward_kinematics,
+    inverse_kinematics,
+    jacobian,
+    pose_error_vector,
+    pose_errors,
 )
 from apbi_lite.robot.model import dh_forward_kinematics
 

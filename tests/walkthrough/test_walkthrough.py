@@ -1,4 +1,4 @@
-"""The figures, tables and explorer of notebooks 02-03 (apbi_lite.model_plots) against the
+"""The figures, tables and explorer of notebooks 02-03 (apbi_lite.walkthrough) against the
 model itself: the closed-form objective, Algorithm 4's backup, the literal transcription."""
 
 import re
@@ -11,14 +11,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from apbi_lite import model_plots as mp  # noqa: E402
 from apbi_lite.algorithm import SensorGaussians, apbi  # noqa: E402
 from apbi_lite.errors import InputError  # noqa: E402
-from apbi_lite.literal import Trace, apbi_literal  # noqa: E402
+from apbi_lite.exact import axis_objectives, closed_form, sample_density  # noqa: E402
+from apbi_lite.literal import LiteralTrace, apbi_literal  # noqa: E402
 from apbi_lite.readings import DEFAULT, OPTIONS  # noqa: E402
-from apbi_lite.references import axis_objectives, closed_form, sample_density  # noqa: E402
 from apbi_lite.sampling import uniform_samples  # noqa: E402
 from apbi_lite.task import paper_task  # noqa: E402
+from apbi_lite.walkthrough import curves, plots, tables  # noqa: E402
 
 TASK = paper_task()
 
@@ -30,7 +30,7 @@ def close_figures():
 
 
 def test_sensor_table_lists_every_sensor_with_its_gaussian():
-    lines = mp.sensor_table(TASK, DEFAULT.with_(sigma="1-sigma")).splitlines()
+    lines = tables.sensor_table(TASK, DEFAULT.with_(sigma="1-sigma")).splitlines()
     assert "/ 2" in lines[0]
     assert len(lines) == 2 + 1 + len(TASK.observers)
     main = [float(v) for v in re.findall(r"\d+\.\d+", lines[2])]
@@ -40,16 +40,16 @@ def test_sensor_table_lists_every_sensor_with_its_gaussian():
 @pytest.mark.parametrize("axis", ["x", "y", "z"])
 @pytest.mark.parametrize("n", [6, 150, 1000])
 def test_curves_are_the_closed_form_objective_at_that_sample_density(axis, n):
-    c = mp.axis_curves(TASK, axis, DEFAULT, n)
+    c = curves.axis_curves(TASK, axis, DEFAULT, n)
     a = TASK.axes.index(axis)
     (mixture,) = axis_objectives(TASK, DEFAULT, sample_density(TASK, n))[a]
     np.testing.assert_allclose(c.value, mixture(c.u), rtol=1e-10, atol=1e-300)
     optimum = closed_form(TASK, DEFAULT, sample_density(TASK, n))[a]
-    assert abs(c.argmax - optimum) <= mp.CURVE_STEP_MM
+    assert abs(c.argmax - optimum) <= curves.CURVE_STEP_MM
 
 
 def test_curves_split_into_reward_and_backup_terms():
-    c = mp.axis_curves(TASK, "x", DEFAULT, 150)
+    c = curves.axis_curves(TASK, "x", DEFAULT, 150)
     g = SensorGaussians.of(TASK)
     np.testing.assert_allclose(c.reward, g.reward(0, c.u))
     np.testing.assert_allclose(c.values, c.beliefs * (c.reward + TASK.gamma * c.alpha_next[:, None]))
@@ -59,48 +59,48 @@ def test_curves_split_into_reward_and_backup_terms():
 
 
 def test_the_last_axis_has_no_backup_and_gamma_zero_leaves_the_reward_term():
-    z = mp.axis_curves(TASK, "z", DEFAULT, 1000)
+    z = curves.axis_curves(TASK, "z", DEFAULT, 1000)
     assert np.all(z.alpha_next == 0) and z.backup_share == 0 and z.argmax == z.argmax_no_backup
-    flat = mp.axis_curves(mp.with_axis_sensors(TASK, "x", TASK.main["x"], [o["x"] for o in TASK.observers], 0.0), "x")
+    flat = curves.axis_curves(curves.with_axis_sensors(TASK, "x", TASK.main["x"], [o["x"] for o in TASK.observers], 0.0), "x")
     assert flat.argmax == flat.argmax_no_backup and flat.backup_share == 0
 
 
 def test_curves_follow_the_reading():
-    best = mp.axis_curves(TASK, "x", DEFAULT.with_(observations="max"), 150)
+    best = curves.axis_curves(TASK, "x", DEFAULT.with_(observations="max"), 150)
     np.testing.assert_allclose(best.value, best.values.max(axis=0))
-    mean = mp.axis_curves(TASK, "x", DEFAULT.with_(backup="mean"), 150)
-    assert np.allclose(mean.alpha_next, mp.axis_curves(TASK, "x", DEFAULT.with_(backup="mean"), 1000).alpha_next)
+    mean = curves.axis_curves(TASK, "x", DEFAULT.with_(backup="mean"), 150)
+    assert np.allclose(mean.alpha_next, curves.axis_curves(TASK, "x", DEFAULT.with_(backup="mean"), 1000).alpha_next)
     with pytest.raises(InputError, match="axis"):
-        mp.axis_curves(TASK, "w")
+        curves.axis_curves(TASK, "w")
     with pytest.raises(InputError, match="n"):
-        mp.axis_curves(TASK, "x", n=0)
+        curves.axis_curves(TASK, "x", n=0)
 
 
 def test_belief_reward_value_figure_marks_the_argmax():
-    fig = mp.plot_belief_reward_value(TASK, "x", DEFAULT, 150)
+    fig = plots.plot_belief_reward_value(TASK, curves.axis_curves(TASK, "x", DEFAULT, 150), DEFAULT)
     top, bottom = fig.axes[:2]
-    argmax = mp.axis_curves(TASK, "x", DEFAULT, 150).argmax
+    argmax = curves.axis_curves(TASK, "x", DEFAULT, 150).argmax
     marks = [line for line in bottom.get_lines() if len(line.get_xdata()) == 2 and np.allclose(line.get_xdata(), argmax)]
     assert marks, "no vertical line at the argmax"
     assert any(f"{argmax:.2f} mm" in t.get_text() for t in bottom.texts)
     assert "mm" in bottom.get_xlabel() and "2-sigma" in top.get_title()
-    assert bottom.get_xlim() == mp.sensor_window(TASK, "x")
+    assert bottom.get_xlim() == curves.sensor_window(TASK, "x")
     labels = [t.get_text() for t in top.get_legend().get_texts()]
     assert len(labels) == 1 + len(TASK.observers)
 
 
 def test_with_axis_sensors_replaces_one_axis_and_validates():
-    t = mp.with_axis_sensors(TASK, "y", (39, 45), [(40, 44), (38, 42), (41, 46)], 0.5)
+    t = curves.with_axis_sensors(TASK, "y", (39, 45), [(40, 44), (38, 42), (41, 46)], 0.5)
     assert t.main["y"] == (39, 45) and t.observers[1]["y"] == (38, 42) and t.gamma == 0.5
     assert t.main["x"] == TASK.main["x"]
     with pytest.raises(InputError, match="zero width"):
-        mp.with_axis_sensors(TASK, "y", (40, 40), [(40, 44), (38, 42), (41, 46)], 0.5)
+        curves.with_axis_sensors(TASK, "y", (40, 40), [(40, 44), (38, 42), (41, 46)], 0.5)
     with pytest.raises(InputError, match="observers"):
-        mp.with_axis_sensors(TASK, "y", (39, 45), [(40, 44)], 0.5)
+        curves.with_axis_sensors(TASK, "y", (39, 45), [(40, 44)], 0.5)
 
 
 def test_explorer_has_the_controls_and_redraws_or_says_why_not(capsys):
-    box = mp.belief_reward_value_explorer(TASK, "y", n=54)
+    box = plots.belief_reward_value_explorer(TASK, "y", n=54)
     controls = box.children[0].children
     names = [c.description for c in controls]
     assert names == ["main y (mm)", "observer 1 y (mm)", "observer 2 y (mm)", "observer 3 y (mm)", "sigma rule",
@@ -111,12 +111,12 @@ def test_explorer_has_the_controls_and_redraws_or_says_why_not(capsys):
     controls[0].value = (41.0, 41.0)
     assert "zero width" in capsys.readouterr().out
     with pytest.raises(InputError, match="axis"):
-        mp.belief_reward_value_explorer(TASK, "w")
+        plots.belief_reward_value_explorer(TASK, "w")
 
 
 def test_summed_backup_grows_with_n_and_the_mean_does_not():
     counts = [6, 54, 150, 1000]
-    rows = mp.backup_growth(TASK, counts, seeds=range(100))
+    rows = curves.backup_growth(TASK, counts, seeds=range(100))
     for small, large in zip(rows, rows[1:]):
         np.testing.assert_allclose(large.expected / small.expected, large.n / small.n)
         assert large.backup_share > small.backup_share
@@ -127,12 +127,12 @@ def test_summed_backup_grows_with_n_and_the_mean_does_not():
     assert [r.optimum[2] for r in rows] == [rows[0].optimum[2]] * len(rows)  # z: last horizon, no backup
     assert rows[0].optimum[0] > rows[-1].optimum[0] > closed_form(TASK)[0]
     with pytest.raises(InputError, match="last horizon"):
-        mp.backup_growth(TASK, [6], axis="z")
+        curves.backup_growth(TASK, [6], axis="z")
 
 
 def test_backup_table_prints_each_count_and_the_dense_limit():
-    rows = mp.backup_growth(TASK, [20, 300], seeds=range(20))
-    text = mp.backup_table(TASK, rows)
+    rows = curves.backup_growth(TASK, [20, 300], seeds=range(20))
+    text = tables.backup_table(TASK, rows)
     lines = text.splitlines()
     assert [line.split()[0] for line in lines[2:4]] == ["20", "300"]
     dense = [float(v) for v in lines[-1].split()[2:]]
@@ -145,9 +145,9 @@ def _v_hor_lines(text):
 
 def test_trace_table_shows_every_call_and_replays_v_hor():
     samples = uniform_samples(TASK, 6, 58)
-    trace = Trace()
+    trace = LiteralTrace()
     policy, values = apbi_literal(TASK, samples, trace=trace)
-    text = mp.trace_table(TASK, trace)
+    text = tables.trace_table(TASK, trace)
     blocks = re.findall(r"^h=(\d) \((\w)\), observation o=(\d)", text, flags=re.M)
     assert blocks == [(str(h), ax, str(o)) for o in (1, 2, 3) for h, ax in ((3, "x"), (2, "y"), (1, "z"))]
     v_hor = _v_hor_lines(text)
@@ -164,24 +164,24 @@ def test_trace_table_shows_every_call_and_replays_v_hor():
 def test_trace_table_under_the_max_reading_sets_v_hor_at_once():
     reading = DEFAULT.with_(observations="max")
     samples = uniform_samples(TASK, 6, 58, reading)
-    trace = Trace()
+    trace = LiteralTrace()
     apbi_literal(TASK, samples, reading, trace=trace)
-    text = mp.trace_table(TASK, trace, reading)
+    text = tables.trace_table(TASK, trace, reading)
     assert "-1" not in [v for _, v in _v_hor_lines(text)] and "max_o V so far" in text
 
 
 def test_trace_table_does_not_print_subnormal_digits():
     samples = [np.array([40.0, 132.0])] * 3  # observer 3 on x gives 132 mm about 4e-315
-    trace = Trace()
+    trace = LiteralTrace()
     apbi_literal(TASK, samples, trace=trace)
-    text = mp.trace_table(TASK, trace)
+    text = tables.trace_table(TASK, trace)
     assert "<1e-300" in text and not re.search(r"\.\d+e-3\d\d", text)
 
 
 def test_policy_tree_highlights_the_picked_path():
     samples = uniform_samples(TASK, 6, 58)
     picks = apbi(TASK, samples)
-    fig = mp.plot_policy_tree(TASK, samples, picks)
+    fig = plots.plot_policy_tree(TASK, samples, picks)
     ax = fig.axes[0]
     red_edges = [line for line in ax.get_lines() if line.get_color() == "tab:red" and len(line.get_xdata()) == 2]
     assert len(red_edges) == len(TASK.axes)
@@ -195,11 +195,11 @@ def test_policy_tree_highlights_the_picked_path():
 def test_policy_tree_takes_per_axis_sample_sets_and_refuses_huge_ones():
     reading = DEFAULT.with_(sample_sets="per-axis")
     samples = [np.array([37.0, 40.0]), np.array([42.0, 43.0, 50.0]), np.array([39.0])]
-    fig = mp.plot_policy_tree(TASK, samples, apbi(TASK, samples, reading))
+    fig = plots.plot_policy_tree(TASK, samples, apbi(TASK, samples, reading))
     assert sum(t.get_text().startswith("V=") for t in fig.axes[0].texts) == 6
     big = uniform_samples(TASK, 21, 0)
     with pytest.raises(InputError, match="20 samples"):
-        mp.plot_policy_tree(TASK, big, apbi(TASK, big))
+        plots.plot_policy_tree(TASK, big, apbi(TASK, big))
 
 
 def test_product_table_checks_the_formulas_it_is_given():
@@ -214,14 +214,14 @@ def test_product_table_checks_the_formulas_it_is_given():
     def sd(m1, s1, m2, s2):
         return 1 / np.sqrt(1 / s1**2 + 1 / s2**2)
 
-    rows = mp.product_table(TASK, "y", scale, mean, sd).splitlines()[1:]
+    rows = tables.product_table(TASK, "y", scale, mean, sd).splitlines()[1:]
     assert len(rows) == len(TASK.observers)
     g = SensorGaussians.of(TASK)
     for o, row in enumerate(rows):
         k, m, s = gaussian.product(g.obs_mean[o, 1], g.obs_sd[o, 1], g.main_mean[1], g.main_sd[1])
         assert [float(v) for v in row.split()[2:5]] == [round(k, 5), round(m, 3), round(s, 3)]
         assert row.count("True (to 1e-12)") == 2
-    wrong_mean = mp.product_table(TASK, "y", scale, lambda m1, s1, m2, s2: m1, sd)  # the observer's own mean
+    wrong_mean = tables.product_table(TASK, "y", scale, lambda m1, s1, m2, s2: m1, sd)  # the observer's own mean
     assert all("False (to 1e-12)     True" in row for row in wrong_mean.splitlines()[1:])
 
 
@@ -229,10 +229,10 @@ def test_trace_agreement_measures_the_literal_against_the_vectorised_code():
     from apbi_lite.algorithm import observer_values
 
     samples = uniform_samples(TASK, 6, 58)
-    trace = Trace()
+    trace = LiteralTrace()
     apbi_literal(TASK, samples, trace=trace)
     per_observer = observer_values(TASK, samples)
-    assert mp.trace_agreement(TASK, trace, per_observer) < 1e-12
+    assert curves.trace_agreement(TASK, trace, per_observer) < 1e-12
     off = [v.copy() for v in per_observer]
     off[1][2] *= 1.01  # observer 3's V on y, one per cent off
-    assert mp.trace_agreement(TASK, trace, off) == pytest.approx(0.01, rel=1e-6)
+    assert curves.trace_agreement(TASK, trace, off) == pytest.approx(0.01, rel=1e-6)

@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from apbi_lite import adaptive as A
-from apbi_lite import exercises
+from apbi_lite import exercises, share_within
+from apbi_lite.adaptive import objective, runs, schemes
 from apbi_lite.errors import InputError
+from apbi_lite.exact import axis_objectives, closed_form
 from apbi_lite.readings import DEFAULT, Reading
-from apbi_lite.references import axis_objectives, closed_form
 from apbi_lite.sampling import sample_bounds, uniform_samples
 from apbi_lite.task import paper_task, task_from_dict
 
@@ -30,7 +31,7 @@ READINGS = [DEFAULT, Reading(observations="max", backup="mean", sample_sets="per
 @pytest.mark.parametrize("budget", [1, 2, 3, 4, 5, 6, 7, 11, 29, 30, 31, 57])
 def test_budget_is_spent_exactly_counted_by_the_objective(scheme, budget):
     problems = A.axis_problems(paper_task())
-    uniforms = A.seed_uniforms([0, 1, 2], len(problems), budget)
+    uniforms = runs.seed_uniforms([0, 1, 2], len(problems), budget)
     for a, problem in enumerate(problems):
         trace = A.SCHEME_INFO[scheme].search(problem, budget, uniforms[:, a])
         assert problem.objective.count == budget  # evaluations per seed
@@ -53,7 +54,7 @@ def test_counted_objective_counts_points_per_search_and_in_all():
 def test_round_sizes_always_sum_to_the_budget():
     for budget in range(1, 200):
         for first in (1, budget // 3, budget // 2, budget):
-            sizes = A.round_sizes(budget, first, 5)
+            sizes = schemes.round_sizes(budget, first, 5)
             assert sum(sizes) == budget and min(sizes) >= 1
 
 
@@ -86,9 +87,9 @@ def test_every_point_and_pick_is_inside_the_sampling_interval(scheme, task_name,
 def test_truncated_normal_stays_inside_even_for_a_peak_far_outside():
     u = np.linspace(0, 1, 101)
     for mean, sd in [(-500.0, 1.0), (900.0, 0.1), (75.0, 1e-6), (0.0, 3.0), (150.0, 3.0)]:
-        x = A.truncated_normal(u, mean, sd, 0.0, 150.0)
+        x = objective.truncated_normal(u, mean, sd, 0.0, 150.0)
         assert np.all(np.isfinite(x)) and np.all((x >= 0) & (x <= 150))
-    x = A.truncated_normal(np.random.default_rng(0).random(200_000), 2.0, 3.0, 0.0, 150.0)
+    x = objective.truncated_normal(np.random.default_rng(0).random(200_000), 2.0, 3.0, 0.0, 150.0)
     from scipy.stats import truncnorm
     assert x.mean() == pytest.approx(truncnorm.mean(-2 / 3, 148 / 3, loc=2, scale=3), abs=0.02)
 
@@ -118,7 +119,7 @@ def test_log_values_still_rank_where_the_value_underflows():
 @pytest.mark.parametrize("scheme", A.SCHEMES)
 def test_solve_adaptive_returns_the_best_evaluated_point(scheme):
     solution = A.solve_adaptive(paper_task(), scheme, 25, 3)
-    assert solution.method == "adaptive" and solution.n_samples == 25 and solution.seed == 3
+    assert solution.method == "adaptive" and solution.budget == 25 and solution.n_samples is None and solution.seed == 3
     problems = A.axis_problems(paper_task())
     for axis, problem in zip(paper_task().axes, problems):
         samples, values = solution.samples[axis], solution.values[axis]
@@ -131,14 +132,14 @@ def test_solve_adaptive_returns_the_best_evaluated_point(scheme):
 
 def test_study_adaptive_rows_are_the_runs_with_the_uniform_statistics():
     study = A.study_adaptive(paper_task(), budgets=[30, 10], seeds=50, scheme="refine")
-    assert [r.samples for r in study.rows] == [10, 30]
+    assert [r.budget for r in study.rows] == [10, 30] and all(r.samples is None for r in study.rows)
     np.testing.assert_allclose(study.optimum, closed_form(paper_task()))
     for row in study.rows:
-        np.testing.assert_array_equal(row.picks, A.run(paper_task(), "refine", row.samples, 50).picks)
+        np.testing.assert_array_equal(row.picks, A.run(paper_task(), "refine", row.budget, 50).picks)
         assert row.drift_mm == 0.0
-        assert row.within(1.0) == pytest.approx(A.within_every_axis(row.errors))
+        assert row.within(1.0) == pytest.approx(share_within(row.errors, 1.0))
     record = study.records()[1]
-    assert set(record) >= {"samples", "median_error_mm", "p95_error_mm", "within_1mm", "within_2mm"}
+    assert set(record) >= {"budget", "median_error_mm", "p95_error_mm", "within_1mm", "within_2mm"}
 
 
 def test_uniform_baseline_is_the_best_of_the_papers_samples_on_the_same_objective():
@@ -175,7 +176,7 @@ def test_two_peak_task_the_one_peak_schemes_fail_and_the_belief_does_not():
 def test_the_issues_figure_budget_30_within_1_mm_in_95_percent_of_1000_seeds():
     for name in ("paper", "two-peak", "edge"):
         result = A.run(A.TASKS[name](), A.DEFAULT_SCHEME, A.DEFAULT_BUDGET, 1000)
-        assert A.within_every_axis(result.errors, 1.0) >= 0.95, name
+        assert share_within(result.errors, 1.0) >= 0.95, name
 
 
 def test_belief_sampling_fails_when_the_peak_is_outside_the_belief():
@@ -238,12 +239,15 @@ def test_figures_draw(monkeypatch):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from apbi_lite import adaptive_plots as P
+    from apbi_lite.adaptive import plots as P
 
     task = paper_task()
-    figures = [P.objective_figure(task), P.uniform_waste_figure(task, seeds=50, n_max=60),
-               P.rounds_figure(task, axis=1, budget=12),
-               P.budget_figure(A.compare(task, (5, 10), 20)), P.two_peak_figure(A.two_peak_task(), 12, 20)]
+    two_peak = A.two_peak_task()
+    figures = [P.objective_figure(task),
+               P.uniform_waste_figure(task, A.uniform_limit_picks(task, 60, 50), uniform_samples(task, 54, 0)[0]),
+               P.rounds_figure({s: A.run(task, s, 12, [0]) for s in A.SCHEMES}, axis=1),
+               P.budget_figure(A.compare(task, (5, 10), 20)),
+               P.two_peak_figure({s: A.run(two_peak, s, 12, 20) for s in A.SCHEMES})]
     for fig in figures:
         assert fig.axes and fig.get_size_inches()[0] <= 10.5
         plt.close(fig)
@@ -271,7 +275,7 @@ def test_runs_at_failures_and_its_table_agree_with_the_runs():
     runs = A.runs_at(30, 200, tasks)
     assert list(runs) == list(tasks) and all(list(r) == list(A.SCHEMES) for r in runs.values())
     belief = runs["apart"]["belief"]
-    per_axis = A.axis_within(belief.errors)
+    per_axis = share_within(belief.errors, 1.0, per_axis=True)
     assert per_axis.shape == (3,) and per_axis[2] < 0.05  # z's peak is outside the belief
     assert np.allclose(per_axis, [np.mean(np.abs(belief.errors[:, a]) <= 1) for a in range(3)])
     fails = A.failures(runs)
@@ -279,7 +283,7 @@ def test_runs_at_failures_and_its_table_agree_with_the_runs():
     assert fails["belief"] == ["apart (z)"] and "paper (y)" in fails["refine"]
     table = A.format_runs_at(runs).splitlines()
     assert len(table) == 1 + len(tasks)
-    assert f"{A.within_every_axis(belief.errors):.1%} (" in table[2]
+    assert f"{share_within(belief.errors, 1.0):.1%} (" in table[2]
 
 
 def test_compare_and_format_compare():

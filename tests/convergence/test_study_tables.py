@@ -1,4 +1,4 @@
-"""The study's figures and tables (apbi_lite.study_plots) against seed-by-seed solves, the
+"""The study's figures and tables (apbi_lite.convergence) against seed-by-seed solves, the
 closed form and the 1 mm grid."""
 
 import re
@@ -10,10 +10,11 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from apbi_lite import PAPER_TABLE2, TABLE2_SAMPLES, paper_task, solve, study  # noqa: E402
-from apbi_lite import study_plots as sp  # noqa: E402
+from apbi_lite import TABLE2, TABLE2_SAMPLES, paper_task, solve, study  # noqa: E402
+from apbi_lite.convergence import plots, survey, tables  # noqa: E402
+from apbi_lite.convergence import study as convergence_study  # noqa: E402
+from apbi_lite.exact import closed_form, dense_grid  # noqa: E402
 from apbi_lite.readings import DEFAULT  # noqa: E402
-from apbi_lite.references import closed_form, dense_grid  # noqa: E402
 
 TASK = paper_task()
 
@@ -24,37 +25,37 @@ def small():
 
 
 def test_convergence_figure_and_png_bytes_keep_working(small):
-    fig = sp.convergence_figure(small)
+    fig = plots.convergence_figure(small)
     left, right = fig.axes[:2]
     assert "mm" in left.get_ylabel() and "25 seeds" in left.get_title()
     assert right.get_ylim() == (0, 100)
-    assert sp.png_bytes(fig)[:8] == b"\x89PNG\r\n\x1a\n"
+    assert plots.png_bytes(fig)[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_table2_for_seed_prints_that_seeds_solves_next_to_the_paper(small):
     for seed in (0, 7):
-        lines = sp.table2_for_seed(small, seed).splitlines()[2:]
+        lines = tables.table2_for_seed(small, seed).splitlines()[2:]
         assert len(lines) == len(TABLE2_SAMPLES)
         for line, n in zip(lines, TABLE2_SAMPLES):
             numbers = [float(v) for v in re.findall(r"\d+", line)]
             assert numbers[0] == n
             np.testing.assert_array_equal(numbers[1:4], solve(TASK, n, seed).as_array())
-            assert tuple(numbers[4:7]) == PAPER_TABLE2[n]
-            assert line.endswith("yes") == (tuple(numbers[1:4]) == PAPER_TABLE2[n])
+            assert tuple(numbers[4:7]) == TABLE2[n]
+            assert line.endswith("yes") == (tuple(numbers[1:4]) == TABLE2[n])
     with pytest.raises(ValueError, match="not in this study"):
-        sp.table2_for_seed(small, 999)
+        tables.table2_for_seed(small, 999)
 
 
 def test_best_matching_seed_by_brute_force(small):
-    matches = [sum(tuple(solve(TASK, n, seed).as_array()) == PAPER_TABLE2[n] for n in TABLE2_SAMPLES)
+    matches = [sum(tuple(solve(TASK, n, seed).as_array()) == TABLE2[n] for n in TABLE2_SAMPLES)
                for seed in range(25)]
-    np.testing.assert_array_equal(sp.matching_rows(small), matches)
-    assert sp.best_matching_seed(small) == (int(np.argmax(matches)), max(matches))
+    np.testing.assert_array_equal(convergence_study.matching_rows(small), matches)
+    assert convergence_study.best_matching_seed(small) == (int(np.argmax(matches)), max(matches))
 
 
 def test_key_figures_report_both_senses_of_settled():
     result = study(TASK, samples=[54, 300], seeds=30)
-    text = sp.key_figures(result, counts=(54, 300))
+    text = tables.key_figures(result, counts=(54, 300))
     settled = np.mean([np.abs(solve(TASK, 54, s).as_array() - solve(TASK, 300, s).as_array()).max() <= 2
                        for s in range(30)])
     near = np.mean([np.abs(solve(TASK, 54, s).as_array() - result.optimum).max() <= 2 for s in range(30)])
@@ -65,7 +66,7 @@ def test_key_figures_report_both_senses_of_settled():
 
 def test_drift_table_targets_are_the_closed_form_and_one_per_mm_is_the_grid():
     result = study(TASK, samples=[150, 300], seeds=5)
-    lines = sp.drift_table(result).splitlines()
+    lines = tables.drift_table(result).splitlines()
     at_150 = [float(v) for v in lines[1].split()]
     assert at_150[:2] == [150, 1.0]
     np.testing.assert_allclose(at_150[2:5], closed_form(TASK, DEFAULT, 1.0), atol=5e-4)
@@ -76,22 +77,22 @@ def test_drift_table_targets_are_the_closed_form_and_one_per_mm_is_the_grid():
 def test_value_curves_pass_through_apbis_values():
     sol = solve(TASK, 54, 3)
     samples = [sol.samples[a] for a in TASK.axes]
-    curves = sp.value_curves(TASK, samples, DEFAULT, samples)
+    curves = convergence_study.value_curves(TASK, samples, DEFAULT, samples)
     for a, axis in enumerate(TASK.axes):
         np.testing.assert_allclose(curves[a], sol.values[axis], rtol=1e-12)
-    fine = sp.value_curves(TASK, samples, DEFAULT)
+    fine = convergence_study.value_curves(TASK, samples, DEFAULT)
     assert all(f.max() >= sol.values[a].max() for f, a in zip(fine, TASK.axes))
 
 
 def test_samples_figure_shows_the_solves_pick():
-    fig = sp.samples_figure(TASK, 54, 3)
+    fig = plots.samples_figure(convergence_study.sample_run(TASK, 54, 3))
     pick = solve(TASK, 54, 3).as_array()
     assert [ax.get_xlabel() for ax in fig.axes] == ["x (mm)", "y (mm)", "z (mm)"]
     assert ", ".join(f"{p:g}" for p in pick) in fig.get_suptitle()
 
 
 def test_density_figure_plots_the_closed_form():
-    fig = sp.density_figure(TASK)
+    fig = plots.density_figure(survey.density_curve(TASK))
     left = fig.axes[0]
     x, y = left.lines[0].get_data()
     i = np.argmin(np.abs(np.log(x)))  # the density nearest 1 per mm
@@ -100,7 +101,7 @@ def test_density_figure_plots_the_closed_form():
 
 
 def test_picks_figure_medians(small):
-    fig = sp.picks_figure(small)
+    fig = plots.picks_figure(small)
     assert len(fig.axes) == 3
     _, median = fig.axes[1].lines[0].get_data()
     np.testing.assert_array_equal(median, [np.median(r.picks[:, 1]) for r in small.rows])
@@ -109,7 +110,7 @@ def test_picks_figure_medians(small):
 def test_sample_explorer_has_release_sliders():
     import ipywidgets as w
 
-    box = sp.sample_explorer(TASK)
+    box = plots.sample_explorer(TASK)
     sliders = [c for c in box.children[0].children if isinstance(c, w.IntSlider)]
     assert [s.value for s in sliders] == [54, 0]
     assert not any(s.continuous_update for s in sliders)
@@ -117,23 +118,23 @@ def test_sample_explorer_has_release_sliders():
 
 
 def test_near_sample_share_against_the_closed_form_and_a_loop():
-    share = sp.near_sample_share(TASK, 54, 1.0, seeds=1000)
+    share = convergence_study.near_sample_share(TASK, 54, 1.0, seeds=1000)
     p = 1 - (1 - 2 / 150) ** 54
     assert abs(share - p) < 3 * np.sqrt(p * (1 - p) / 1000)
     y_opt = closed_form(TASK)[1]
     loop = np.mean([np.any(np.abs(solve(TASK, 54, s).samples["y"] - y_opt) <= 1) for s in range(50)])
-    assert sp.near_sample_share(TASK, 54, 1.0, seeds=50) == pytest.approx(loop)
+    assert convergence_study.near_sample_share(TASK, 54, 1.0, seeds=50) == pytest.approx(loop)
 
 
 def test_unchanged_share_by_brute_force(small):
     same = [len({tuple(solve(TASK, n, seed).as_array()) for n in (54, 60, 80, 100)}) == 1 for seed in range(25)]
-    assert sp.unchanged_share(small, (54, 60, 80, 100)) == pytest.approx(np.mean(same))
+    assert convergence_study.unchanged_share(small, (54, 60, 80, 100)) == pytest.approx(np.mean(same))
 
 
 def test_top_picks_counts_seeds_by_solving_each(small):
     picks = [tuple(solve(TASK, 300, seed).as_array()) for seed in range(25)]
     (best, count), = [max(((p, picks.count(p)) for p in set(picks)), key=lambda pc: (pc[1], [-v for v in pc[0]]))]
-    lines = sp.top_picks(small, 300, k=1).splitlines()
+    lines = tables.top_picks(small, 300, k=1).splitlines()
     assert lines[0].endswith("(" + ", ".join(f"{v:g}" for v in best) + f") {count / 25:.1%}")
     y = [p[1] for p in picks]
     top_y = max(set(y), key=lambda v: (y.count(v), -v))
@@ -141,7 +142,7 @@ def test_top_picks_counts_seeds_by_solving_each(small):
 
 
 def test_spread_table_rows_are_the_studys_statistics(small):
-    lines = sp.spread_table(small, (54, 300)).splitlines()
+    lines = tables.spread_table(small, (54, 300)).splitlines()
     assert len(lines) == 3 and lines[0].split()[:4] == ["samples", "p5", "median", "p95"]
     for line, n in zip(lines[1:], (54, 300)):
         row, cells = small.row(n), line.split()

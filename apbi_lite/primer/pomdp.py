@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InputError
+from ..errors import InputError
 
 #: How far a probability row may be from summing to 1 and still count as a distribution.
 SUM_TOLERANCE = 1e-9
@@ -194,10 +194,10 @@ def follow_history(model: DiscretePOMDP, b: np.ndarray,
     return np.array(beliefs), np.array(probabilities)
 
 
-def value(alphas: np.ndarray, beliefs: np.ndarray) -> np.ndarray | float:
-    """The value max_i alphas[i] . b at one belief (a float) or at each row of a stack."""
-    values = np.max(np.asarray(beliefs, dtype=float) @ np.asarray(alphas).T, axis=-1)
-    return float(values) if values.ndim == 0 else values
+def value(alphas: np.ndarray, beliefs: np.ndarray) -> np.ndarray:
+    """The value max_i alphas[i] . b at each belief: a 0-d array for one belief, one
+    value per row for a stack."""
+    return np.asarray(np.max(np.asarray(beliefs, dtype=float) @ np.asarray(alphas).T, axis=-1))
 
 
 def _projections(model: DiscretePOMDP, alphas: np.ndarray) -> np.ndarray:
@@ -264,15 +264,16 @@ def exact_backup(model: DiscretePOMDP, alphas: np.ndarray) -> tuple[np.ndarray, 
     each observation is added (incremental pruning), then once more over all actions.
     """
     g = _projections(model, np.asarray(alphas, dtype=float))
-    vectors, actions = [], []
+    per_action: list[np.ndarray] = []
+    action_of: list[np.ndarray] = []
     for a in range(len(model.actions)):
         cross = model.R[:, a][None]
         for o in range(len(model.observations)):
             cross = (cross[:, None, :] + g[a, o][None, :, :]).reshape(-1, len(model.states))
             cross = cross[prune(cross)]
-        vectors.append(cross)
-        actions.append(np.full(len(cross), a))
-    vectors, actions = np.vstack(vectors), np.concatenate(actions)
+        per_action.append(cross)
+        action_of.append(np.full(len(cross), a))
+    vectors, actions = np.vstack(per_action), np.concatenate(action_of)
     kept = prune(vectors)
     return vectors[kept], actions[kept]
 
@@ -304,10 +305,10 @@ def policy_tree_count(model: DiscretePOMDP, horizon: int) -> int:
     return len(model.actions) ** nodes
 
 
-def value_gap(exact: np.ndarray, approx: np.ndarray, beliefs: np.ndarray) -> np.ndarray | float:
+def value_gap(exact: np.ndarray, approx: np.ndarray, beliefs: np.ndarray) -> np.ndarray:
     """The exact value minus an approximation's (both alpha-vector sets) at ``beliefs``,
     rounded at 1e-9 so that float noise cannot print as -0.0000."""
-    return np.round(value(exact, beliefs) - value(approx, beliefs), 9) + 0.0
+    return np.asarray(np.round(value(exact, beliefs) - value(approx, beliefs), 9) + 0.0)
 
 
 def point_backup(model: DiscretePOMDP, alphas: np.ndarray,
@@ -363,3 +364,37 @@ def _check_horizon(horizon: int) -> int:
     if isinstance(horizon, bool) or not isinstance(horizon, (int, np.integer)) or horizon < 0:
         raise InputError("horizon", f"must be a non-negative integer, got {horizon!r}")
     return int(horizon)
+
+
+def require_two_states(model: DiscretePOMDP) -> None:
+    """The primer's figures and tables draw beliefs as one number, b(s_0): two states."""
+    if len(model.states) != 2:
+        raise InputError("model", f"these plots draw two states, not {len(model.states)}")
+
+
+def uniform_belief(model: DiscretePOMDP) -> np.ndarray:
+    """The centre of the simplex: every state equally likely."""
+    return np.full(len(model.states), 1 / len(model.states))
+
+
+@dataclass(frozen=True)
+class PBVIComparison:
+    """PBVI on an even grid of beliefs and on the beliefs that expansions reach from the
+    centre of the simplex, each beside exact value iteration at the same horizon."""
+
+    horizon: int
+    exact: np.ndarray
+    grid: np.ndarray
+    grid_alphas: np.ndarray
+    reached: np.ndarray
+    reached_alphas: np.ndarray
+
+
+def pbvi_comparison(model: DiscretePOMDP, horizon: int, grid_size: int = 3, rounds: int = 3) -> PBVIComparison:
+    """PBVI on ``grid_size`` evenly spaced beliefs and on what ``rounds`` expansions reach
+    from the centre, with the exact alpha-vectors they approximate."""
+    require_two_states(model)
+    grid = two_state_beliefs(np.linspace(0, 1, grid_size))
+    reached = expand_beliefs(model, uniform_belief(model), rounds)
+    return PBVIComparison(horizon, exact_value_iteration(model, horizon), grid, pbvi(model, grid, horizon), reached,
+                          pbvi(model, reached, horizon))

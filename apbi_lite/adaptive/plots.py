@@ -1,19 +1,21 @@
 """Figures for notebook 06, adaptive sampling (matplotlib, imported only when drawn).
 
 Every figure plots the continuous-limit value function that all methods maximise
-(:mod:`apbi_lite.adaptive`), in mm, and keeps to about 10 x 4 inches.
+(:mod:`apbi_lite.adaptive`), in mm, and keeps to about 10 x 4 inches. Figures take
+runs and studies already computed (:mod:`apbi_lite.adaptive.runs`) and draw them.
 """
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 
-from .adaptive import SCHEMES, Run, axis_problems, run, uniform_limit_picks, within_every_axis
-from .readings import DEFAULT, Reading
-from .study_engine import Study
-from .task import Task
+from ..readings import DEFAULT, Reading
+from ..results import Study, share_within
+from ..task import Task
+from .objective import axis_problems
+from .runs import Run
 
 #: One colour per method, the same in every figure.
 COLOURS = {"uniform": "0.45", "belief": "C0", "refine": "C1", "cem": "C2"}
@@ -47,19 +49,18 @@ def objective_figure(task: Task, reading: Reading = DEFAULT, half_width: float =
     return fig
 
 
-def uniform_waste_figure(task: Task, n: int = 54, seed: int = 0, seeds: int = 1000, n_max: int = 400,
+def uniform_waste_figure(task: Task, picks: np.ndarray, samples: np.ndarray, seed: int = 0,
                          reading: Reading = DEFAULT):
-    """Why uniform sampling wastes samples. Left: one seed's n samples on x over the whole
-    interval, against the value. Right: the share of seeds with a pick within 1 mm on
-    every axis as n grows, against the chance that one axis gets a sample within 1 mm."""
+    """Why uniform sampling wastes samples. Left: one seed's ``samples`` on x over the
+    whole interval, against the value. Right: the share of seeds with a pick within 1 mm
+    on every axis as n grows (``picks``: :func:`~apbi_lite.adaptive.runs.uniform_limit_picks`,
+    (seeds, n_max, axes)), against the chance that one axis gets a sample within 1 mm."""
     import matplotlib.pyplot as plt
 
-    problem = axis_problems(task, reading)[0]
+    problems = axis_problems(task, reading)
+    problem = problems[0]
     opt = problem.objective.mode()
-    picks = uniform_limit_picks(task, n_max, seeds, reading)
-    from .sampling import uniform_samples
-
-    samples = uniform_samples(task, n, seed, reading)[0]
+    n, seeds, n_max = len(samples), picks.shape[0], picks.shape[1]
     fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True)
     u, v = _curve(task, 0, problem.lo, problem.hi, reading, 6001)
     left.plot(u, v, "k-", lw=1.2, label="V / max V")
@@ -75,7 +76,7 @@ def uniform_waste_figure(task: Task, n: int = 54, seed: int = 0, seeds: int = 10
 
     counts = np.arange(1, n_max + 1)
     width = problem.hi - problem.lo
-    shares = within_every_axis(picks - np.array([p.objective.mode() for p in axis_problems(task, reading)]))
+    shares = share_within(picks - np.array([p.objective.mode() for p in problems]), 1.0)
     right.plot(counts, 100 * (1 - (1 - 2.0 / width) ** counts), "--", color=COLOURS["uniform"],
                label="one axis: 1 - (1 - 2/150)^n")
     right.plot(counts, 100 * shares, "-", color="k", label=f"every axis, {seeds} seeds")
@@ -91,16 +92,17 @@ def uniform_waste_figure(task: Task, n: int = 54, seed: int = 0, seeds: int = 10
     return fig
 
 
-def rounds_figure(task: Task, axis: int = 1, seed: int = 0, budget: int = 30, reading: Reading = DEFAULT,
-                  zoom: float = 6.0, schemes=SCHEMES):
-    """Each scheme over its rounds on one axis and one seed: every evaluated point at its
-    round (top: the whole interval; bottom: +-``zoom`` mm around the optimum), over the
-    value (grey), with the pick (star) and the optimum (red line)."""
+def rounds_figure(runs: Mapping[str, Run], axis: int = 1, zoom: float = 6.0):
+    """Each scheme over its rounds on one axis for the first seed of its run (``runs``:
+    scheme -> :class:`~apbi_lite.adaptive.runs.Run` on one task): every evaluated point at
+    its round (top: the whole interval; bottom: +-``zoom`` mm around the optimum), over
+    the value (grey), with the pick (star) and the optimum (red line)."""
     import matplotlib.pyplot as plt
 
-    runs = {s: run(task, s, budget, [seed], reading) for s in schemes}
+    first = next(iter(runs.values()))
+    task, reading, budget, seed = first.task, first.reading, first.budget, int(first.seeds[0])
     problem = axis_problems(task, reading)[axis]
-    fig, grid = plt.subplots(2, len(schemes), figsize=(10, 5.6), constrained_layout=True, squeeze=False)
+    fig, grid = plt.subplots(2, len(runs), figsize=(10, 5.6), constrained_layout=True, squeeze=False)
     for col, (name, result) in enumerate(runs.items()):
         trace = result.traces[axis]
         opt, pick, rounds = result.optimum[axis], trace.best()[0], trace.rounds
@@ -130,7 +132,7 @@ def budget_figure(studies: Mapping[str, Study], title: str = "Table 1", mark: in
 
     fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
     for name, study in studies.items():
-        n = np.array([r.samples for r in study.rows])
+        n = np.array([r.evaluations for r in study.rows])
         dist = np.array([r.distance for r in study.rows])
         colour = COLOURS.get(name, None)
         floor = 1e-3  # a log axis cannot show 0 mm
@@ -152,13 +154,14 @@ def budget_figure(studies: Mapping[str, Study], title: str = "Table 1", mark: in
     return fig
 
 
-def two_peak_figure(task: Task, budget: int = 30, seeds: int = 1000, axis: int = 0, reading: Reading = DEFAULT,
-                    window: tuple[float, float] | None = None, schemes=SCHEMES):
-    """Left: a two-peak axis's value. Right: where each scheme's picks land over seeds."""
+def two_peak_figure(runs: Mapping[str, Run], axis: int = 0, window: tuple[float, float] | None = None):
+    """Left: a two-peak axis's value. Right: where each scheme's picks land over the seeds
+    of its run (``runs``: scheme -> :class:`~apbi_lite.adaptive.runs.Run` on one task)."""
     import matplotlib.pyplot as plt
 
-    runs: dict[str, Run] = {s: run(task, s, budget, seeds, reading) for s in schemes}
-    opt = next(iter(runs.values())).optimum[axis]
+    first = next(iter(runs.values()))
+    task, reading, budget, seeds = first.task, first.reading, first.budget, len(first.seeds)
+    opt = first.optimum[axis]
     lo, hi = window or (opt - 35, opt + 15)
     fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True, sharex=True)
     u, v = _curve(task, axis, lo, hi, reading)
@@ -168,7 +171,7 @@ def two_peak_figure(task: Task, budget: int = 30, seeds: int = 1000, axis: int =
     left.legend(fontsize="small")
     bins = np.linspace(lo, hi, 101)
     for name, result in runs.items():
-        hit = 100 * np.mean(np.abs(result.errors[:, axis]) <= 1)
+        hit = 100 * share_within(result.errors[:, [axis]], 1.0)
         right.hist(np.clip(result.picks[:, axis], lo, hi), bins=bins, histtype="step", lw=1.6,
                    color=COLOURS.get(name), label=f"{name}: {hit:.0f}% within 1 mm")
     right.axvline(opt, color="C3", lw=1)

@@ -46,7 +46,7 @@ def test_settled_share_compares_with_the_largest_count():
 
 
 def test_seeds_beyond_one_block_are_all_used(monkeypatch):
-    import apbi_lite.study_engine as study_module
+    import apbi_lite.convergence.study as study_module
 
     monkeypatch.setattr(study_module, "SEED_BLOCK", 7)
     blocked = study(samples=[40], seeds=20).rows[0].picks

@@ -2,7 +2,7 @@
 
 Section 5.2 reports "the optimal policy for the assumed input sets are (37, 43, 40)".
 Which readings of Definitions 1-6 and Algorithms 1-4 (:mod:`apbi_lite.readings`) give
-that? Everything here is computed in closed form (:func:`apbi_lite.references.closed_form`,
+that? Everything here is computed in closed form (:func:`apbi_lite.exact.closed_form`,
 about a millisecond per reading) or on the paper's 1 mm grid, except the optional share
 of seeds whose 300-sample pick is the paper's, which runs the sampled algorithm.
 
@@ -16,20 +16,18 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
-from typing import Callable, Iterable, Sequence
 
 import numpy as np
 
-from .errors import InputError
-from .readings import DEFAULT, OPTIONS, Reading
-from .references import axis_objectives, closed_form, dense_grid, sample_density
-from .sampling import sample_bounds
-from .study_engine import study
-from .task import Task, paper_task, task_from_dict
-
-#: Section 5.2: "the optimal policy for the assumed input sets are (37, 43, 40)" (mm).
-PAPER_OPTIMUM = (37.0, 43.0, 40.0)
+from ..errors import InputError
+from ..exact import axis_objectives, closed_form, dense_grid, sample_density
+from ..paper import REPORTED_OPTIMUM
+from ..readings import DEFAULT, OPTIONS, Reading
+from ..sampling import sample_bounds
+from ..task import Task, paper_task, reordered, with_gamma
+from .study import uniform_study
 
 #: Sample densities (samples per mm on 0..150) worth showing: about 20 and 54 samples,
 #: the 1 mm grid (about 150), 300 samples, and two much denser ones.
@@ -48,28 +46,12 @@ def flip_margin(v) -> np.ndarray:
     return v - (np.floor(v) + 0.5)
 
 
-def with_gamma(task: Task, gamma: float) -> Task:
-    """The same task with another discount factor (the paper never states its gamma)."""
-    return task_from_dict({**task.to_dict(), "gamma": gamma})
-
-
-def reordered(task: Task, order: Sequence[str]) -> Task:
-    """The same task with the horizons decided in another order (Algorithm 1's h counts
-    down and Algorithm 4 backs up from h - 1; which axis is h = 3 the paper leaves to Fig. 3)."""
-    if sorted(order) != sorted(task.axes):
-        raise InputError("order", f"must be a permutation of {', '.join(task.axes)}, got {', '.join(order)}")
-    d = task.to_dict()
-    pick = lambda sensor: {a: sensor[a] for a in order}  # noqa: E731
-    return task_from_dict({"range": pick(d["range"]), "main": pick(d["main"]),
-                           "observers": [pick(o) for o in d["observers"]], "gamma": d["gamma"]})
-
-
 def _tied(values: np.ndarray) -> np.ndarray:
     """Which entries equal the largest to within 1e-9 (relative): ties, not rounding noise."""
     return np.isclose(values, values.max(), rtol=1e-9, atol=0.0)
 
 
-def whole_mm_optimum(task: Task, reading: Reading = DEFAULT, density: float | None = None
+def whole_mm_optimum(task: Task, reading: Reading = DEFAULT, density: float | np.ndarray | None = None
                      ) -> tuple[np.ndarray, np.ndarray]:
     """The best whole millimetre of each axis's objective at ``density`` (samples per mm;
     ``None``: the limit), and whether two whole mm tie (the lower is returned, as
@@ -154,7 +136,7 @@ def all_readings(sample_sets: Sequence[str] = ("shared",)) -> list[Reading]:
 
 
 def readings_table(task: Task | None = None, readings: Iterable[Reading] | None = None, seeds: int = 200,
-                   samples: int = 300, reported: Sequence[float] = PAPER_OPTIMUM) -> list[ReadingRow]:
+                   samples: int = 300, reported: Sequence[float] = REPORTED_OPTIMUM) -> list[ReadingRow]:
     """One :class:`ReadingRow` per reading (default: :func:`all_readings`).
 
     ``seeds`` > 0 also runs APBI on ``samples`` uniform samples for seeds 0..seeds-1
@@ -162,9 +144,9 @@ def readings_table(task: Task | None = None, readings: Iterable[Reading] | None 
     up, is ``reported`` (Table 2 reports (37, 43, 40) at 300 samples); 0 skips it.
     """
     task = task or paper_task()
-    reported = np.asarray(reported, dtype=float)
-    if reported.shape != (len(task.axes),):
-        raise InputError("reported", f"needs one value per axis ({len(task.axes)}), got {reported.size}")
+    target = np.asarray(reported, dtype=float)
+    if target.shape != (len(task.axes),):
+        raise InputError("reported", f"needs one value per axis ({len(task.axes)}), got {target.size}")
     rows = []
     for reading in (all_readings() if readings is None else readings):
         optimum = closed_form(task, reading)
@@ -172,39 +154,10 @@ def readings_table(task: Task | None = None, readings: Iterable[Reading] | None 
         _, grid = dense_grid(task, 1.0, reading)
         share = None
         if seeds > 0:
-            picks = study(task, samples=[samples], seeds=seeds, reading=reading).rows[0].picks
-            share = float(np.mean(np.all(round_half_up(picks) == reported, axis=1)))
-        rows.append(ReadingRow(reading, optimum, optimum_ties(task, reading), limit, tie, grid.policy, reported, share))
+            picks = uniform_study(task, samples=[samples], seeds=seeds, reading=reading).rows[0].picks
+            share = float(np.mean(np.all(round_half_up(picks) == target, axis=1)))
+        rows.append(ReadingRow(reading, optimum, optimum_ties(task, reading), limit, tie, grid.policy, target, share))
     return rows
-
-
-def _cells(values, fmt: str, ties=None) -> str:
-    """Fixed-width cells, each followed by ``~`` where ``ties`` marks a tie, else a space."""
-    ties = np.zeros(len(values), dtype=bool) if ties is None else ties
-    return "".join(f"{v:{fmt}}{'~' if t else ' '}" for v, t in zip(values, ties))
-
-
-def format_readings_table(rows: Sequence[ReadingRow], axes: Sequence[str] = ("x", "y", "z"),
-                          default: Reading = DEFAULT, samples: int = 300) -> str:
-    """The rows as fixed-width text: ``*`` marks the default reading, ``~`` a tie (the
-    value shown is the lower, or the first observer's)."""
-    k = len(axes)
-    head = (f"  {'sigma':<16} {'obs':<4} {'backup':<6} {'round':<5} | {'optimum, closed form':<{8 * k}}| "
-            f"{'half up':<{4 * k}} {'=paper':<6}| {'margin from k+0.5':<{7 * k}}| "
-            f"{'converges':<{4 * k}}| {'1 mm grid':<{4 * k}}| {samples} samples")
-    sub = (f"  {'':<16} {'':<4} {'':<6} {'':<5} | " + "".join(f"{a:>7} " for a in axes) + "| "
-           + "".join(f"{a:>3} " for a in axes) + f" {'':<6}| " + "".join(f"{a:>6} " for a in axes) + "| "
-           + "".join(f"{a:>3} " for a in axes) + "| " + "".join(f"{a:>3} " for a in axes) + "| =paper")
-    lines = [head, sub]
-    for r in rows:
-        rd = r.reading
-        share = "" if r.share_at_n is None else f"{r.share_at_n:>6.1%}"
-        lines.append(
-            f"{'*' if rd == default else ' '} {rd.sigma:<16} {rd.observations:<4} {rd.backup:<6} {rd.rounding:<5} | "
-            + _cells(r.optimum, ">7.3f", r.optimum_tie) + "| " + _cells(r.half_up, ">3.0f", r.optimum_tie)
-            + f" {'yes' if r.reproduces else 'no':<6}| " + _cells(r.margin, ">+6.3f") + "| "
-            + _cells(r.converges_to, ">3.0f", r.tie) + "| " + _cells(r.grid_1mm, ">3.0f") + f"| {share}".rstrip())
-    return "\n".join(lines)
 
 
 @dataclass(frozen=True)
@@ -231,20 +184,6 @@ def density_sweep(task: Task | None = None, densities: Sequence[float] = SHOWN_D
         samples = None if rho is None else rho / per_mm
         rows.append(DensityRow(rho, samples, closed_form(task, reading, rho), whole_mm_optimum(task, reading, rho)[0]))
     return rows
-
-
-def format_density_sweep(rows: Sequence[DensityRow], axes: Sequence[str] = ("x", "y", "z"), axis: str = "y") -> str:
-    """The sweep as text, with the distance of ``axis`` from its rounding flip."""
-    i = list(axes).index(axis)
-    lines = [f"{'samples/mm':>10} {'~samples':>9}  " + "".join(f"{a:>8}" for a in axes)
-             + f"  {axis + ' - flip':>9}  {'half up':<{5 * len(axes)}}  best whole mm"]
-    for r in rows:
-        rho = "limit" if r.density is None else f"{r.density:g}"
-        n = "inf" if r.samples is None else f"{r.samples:.0f}"
-        lines.append(f"{rho:>10} {n:>9}  " + "".join(f"{v:>8.3f}" for v in r.optimum)
-                     + f"  {flip_margin(r.optimum[i]):>+9.3f}  " + "".join(f"{v:>4.0f} " for v in round_half_up(r.optimum))
-                     + "  " + "".join(f"{v:>4.0f} " for v in r.whole_mm).rstrip())
-    return "\n".join(lines)
 
 
 def _log_crossing(f: Callable[[float], float], lo: float, hi: float, what: str) -> float:
@@ -304,16 +243,6 @@ def gamma_sweep(task: Task | None = None, gammas: Sequence[float] = (0.0, 0.5, 0
     return rows
 
 
-def format_gamma_sweep(rows: Sequence[GammaRow], axes: Sequence[str] = ("x", "y", "z")) -> str:
-    cols = lambda v, fmt: "".join(f"{x:{fmt}}" for x in v)  # noqa: E731
-    lines = [f"{'gamma':>5}  {'limit (dense samples)':<{8 * len(axes)}}  {'1 sample per mm':<{8 * len(axes)}}  1 mm grid",
-             f"{'':>5}  " + cols(axes, ">8") + "  " + cols(axes, ">8") + "  " + cols(axes, ">4")]
-    for r in rows:
-        lines.append(f"{r.gamma:>5.2f}  " + cols(r.limit, ">8.3f") + "  " + cols(r.at_1_per_mm, ">8.3f") + "  "
-                     + cols(r.grid_1mm, ">4.0f"))
-    return "\n".join(lines)
-
-
 def horizon_orders(task: Task | None = None, reading: Reading = DEFAULT) -> list[tuple[tuple[str, ...], np.ndarray]]:
     """For every order of deciding the axes, the continuous optimum (in the task's own
     axis order, so rows compare): the first axis backs up from the second, and so on."""
@@ -332,58 +261,6 @@ def without_backup(task: Task | None = None, reading: Reading = DEFAULT) -> np.n
     return closed_form(with_gamma(task or paper_task(), 0.0), reading)
 
 
-def format_horizon_orders(rows: Sequence[tuple[tuple[str, ...], np.ndarray]], axes: Sequence[str] = ("x", "y", "z"),
-                          reported: Sequence[float] = PAPER_OPTIMUM) -> str:
-    """:func:`horizon_orders` as text, each row with its rounding and whether it is the paper's."""
-    width = 5 * len(axes) - 1
-    lines = [f"{'order':<{width}}" + "".join(f"{a:>8}" for a in axes) + "   half up      =paper"]
-    for order, optimum in rows:
-        half = round_half_up(optimum)
-        lines.append(f"{' -> '.join(order):<{width}}" + "".join(f"{v:>8.3f}" for v in optimum) + "   "
-                     + "".join(f"{v:>4.0f}" for v in half) + f"   {'yes' if np.array_equal(half, reported) else 'no'}")
-    return "\n".join(lines)
-
-
-def sensor_table(task: Task | None = None, reading: Reading = DEFAULT) -> str:
-    """Table 1 with the Gaussian each interval becomes under ``reading`` (Definitions 3-4):
-    the midpoint as mean, the width over the sigma rule's divisor as standard deviation."""
-    from .gaussian import from_interval
-
-    task = task or paper_task()
-    sensors = [("main (reward R)", task.main)] + [(f"observer {i + 1} (b, Z)", o) for i, o in enumerate(task.observers)]
-    lines = [f"sigma rule {reading.sigma!r}: sd = width / {reading.sigma_divisor:.4g}",
-             f"{'sensor':<20}" + "".join(f"{a + ' interval':>16}{'mean':>7}{'sd':>6}" for a in task.axes)]
-    for name, sensor in sensors:
-        cells = []
-        for a in task.axes:
-            lo, hi = sensor[a]
-            mean, sd = from_interval(lo, hi, reading.sigma_divisor)
-            cells.append(f"{f'{lo:g}..{hi:g}':>16}{float(mean):>7.2f}{float(sd):>6.2f}")
-        lines.append(f"{name:<20}" + "".join(cells))
-    lines.append((f"{'range':<20}" + "".join(f"{f'{lo:g}..{hi:g}':>16}{'':>13}" for lo, hi in task.range_array())).rstrip())
-    return "\n".join(lines)
-
-
-def format_reproducing(rows: Sequence[ReadingRow], samples: int = 300) -> str:
-    """The readings whose optimum rounds half up to the reported one, each with its
-    margins on x and y and where its picks converge; then how many readings' 1 mm grid
-    gives the reported y, and the largest share of seeds whose ``samples``-sample pick
-    (as :func:`readings_table` ran it) is the reported optimum."""
-    lines = [f"Readings whose optimum rounds half up to ({', '.join(f'{v:g}' for v in rows[0].reported)}):"]
-    for r in rows:
-        if r.reproduces:
-            rd = r.reading
-            lines.append(f"  {rd.sigma:<16} {rd.observations}/{rd.backup}/{rd.rounding:<4}  x {r.margin[0]:+.3f}  "
-                         f"y {r.margin[1]:+.3f} mm from the flip;  converges to {r.converges_to.astype(int)}")
-    y = rows[0].reported[1]
-    lines.append(f"readings whose 1 mm grid gives y = {y:g}: {sum(r.grid_1mm[1] == y for r in rows)} of {len(rows)}")
-    shares = [r.share_at_n for r in rows if r.share_at_n is not None]
-    if shares:
-        lines.append(f"largest share of seeds whose {samples}-sample pick is ({', '.join(f'{v:g}' for v in rows[0].reported)}): "
-                     f"{max(shares):.1%}")
-    return "\n".join(lines)
-
-
 def compare_rows(rows: Sequence[ReadingRow], others: Sequence[ReadingRow]) -> tuple[float, bool]:
     """Two tables of the same readings under another option (e.g. per-axis sample sets):
     the largest change of any optimum coordinate (mm), and whether any row's rounded
@@ -392,3 +269,61 @@ def compare_rows(rows: Sequence[ReadingRow], others: Sequence[ReadingRow]) -> tu
     changed = any(not (np.array_equal(a.half_up, b.half_up) and np.array_equal(a.converges_to, b.converges_to)
                        and np.array_equal(a.grid_1mm, b.grid_1mm)) for a, b in zip(rows, others))
     return largest, changed
+
+
+@dataclass(frozen=True)
+class PeakProfile:
+    """One axis's objective near its peak at one density: on a fine grid and at whole mm."""
+
+    label: str
+    u: np.ndarray  # mm
+    value: np.ndarray  # the objective on u, scaled so that its maximum on u is 1
+    whole: np.ndarray  # the whole millimetres in view
+    at_whole: np.ndarray  # the objective there, on the same scale
+    best_whole: float  # the best of them
+
+
+@dataclass(frozen=True)
+class DensityCurve:
+    """How one axis's continuous optimum moves with the sample density (what notebook
+    04's density figure draws): the sweep, the dense limit, the rounding flip k + 0.5
+    next to it, where the optimum crosses it (None if it never does), and the objective
+    near its peak at 1 sample per mm and in the limit."""
+
+    axis: str
+    per_mm: float  # samples per mm that one sample gives on the first axis's interval
+    densities: np.ndarray
+    optimum: np.ndarray  # the axis's optimum at each density, mm
+    limit: float
+    flip: float
+    shown: np.ndarray  # :data:`SHOWN_DENSITIES`
+    shown_optimum: np.ndarray
+    crossing: float | None
+    profiles: tuple[PeakProfile, ...]
+
+
+def density_curve(task: Task | None = None, reading: Reading = DEFAULT, axis: str = "y",
+                  densities: np.ndarray | None = None) -> DensityCurve:
+    """The numbers behind the density figure, in closed form (about 0.1 s)."""
+    task = task or paper_task()
+    i = task.axes.index(axis)
+    rho = np.logspace(-1.5, 3.5, 80) if densities is None else np.asarray(densities, dtype=float)
+    limit = float(closed_form(task, reading)[i])
+    flip = float(np.floor(limit) + 0.5)
+    try:
+        crossing: float | None = crossing_density(task, axis, flip, reading)
+    except InputError:  # the optimum never crosses the flip under this reading
+        crossing = None
+    u = np.linspace(limit - 3.5, limit + 3.5, 701)
+    whole = np.arange(np.ceil(u[0]), np.floor(u[-1]) + 1)
+    profiles = []
+    for density, label in ((1.0, "1 sample per mm (the 1 mm grid)"), (None, "dense limit")):
+        mixtures = axis_objectives(task, reading, density)[i]
+        curve = np.max([m(u) for m in mixtures], axis=0)
+        at_mm = np.max([m(whole) for m in mixtures], axis=0)
+        profiles.append(PeakProfile(label, u, curve / curve.max(), whole, at_mm / curve.max(),
+                                    float(whole[np.argmax(at_mm)])))
+    shown = np.array(SHOWN_DENSITIES)
+    return DensityCurve(axis, float(sample_density(task, 1, reading)[0]), rho,
+                        np.array([closed_form(task, reading, r)[i] for r in rho]), limit, flip, shown,
+                        np.array([closed_form(task, reading, r)[i] for r in shown]), crossing, tuple(profiles))

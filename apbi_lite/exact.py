@@ -23,8 +23,8 @@ there the reward term vanishes against the backup on every axis that has a next 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
@@ -109,7 +109,7 @@ def next_axis_backup(g: SensorGaussians, a: int, bounds: np.ndarray, reading: Re
 
 
 def axis_objectives(task: Task, reading: Reading = DEFAULT,
-                    density: float | Sequence[float] | None = None) -> list[list[Mixture]]:
+                    density: float | Sequence[float] | np.ndarray | None = None) -> list[list[Mixture]]:
     """Per axis, the objective as mixtures: one for the observers' sum, or one per
     observer for the max reading (the axis's pick maximises the best of them).
 
@@ -141,13 +141,13 @@ def axis_objectives(task: Task, reading: Reading = DEFAULT,
 
 
 def closed_form(task: Task, reading: Reading = DEFAULT,
-                density: float | Sequence[float] | None = None) -> np.ndarray:
+                density: float | Sequence[float] | np.ndarray | None = None) -> np.ndarray:
     """The continuous optimum per axis (mm): where APBI's pick converges as samples grow
     dense (``density=None``), or the optimum of the objective at a finite density.
 
     Where two modes are equally high (the max reading of Table 1's z: observers 1 and 2
     mirror each other about the main sensor), the first is returned; sampled runs then
-    split between them. ``apbi_lite.survey.optimum_ties`` finds such ties."""
+    split between them. :func:`apbi_lite.convergence.survey.optimum_ties` finds such ties."""
     picks = []
     for mixtures in axis_objectives(task, reading, density):
         modes = [mix.mode() for mix in mixtures]

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from scipy import optimize
 
+from apbi_lite.exact import axis_objectives, closed_form, dense_grid
 from apbi_lite.readings import DEFAULT, OPTIONS, Reading
-from apbi_lite.references import axis_objectives, closed_form, dense_grid
 from apbi_lite.task import paper_task, task_from_dict
 
 TWO_PEAKS = task_from_dict({

@@ -1,4 +1,4 @@
-"""The table of readings (apbi_lite.survey) against independent references: APBI itself
+"""The table of readings (apbi_lite.convergence.survey) against independent references: APBI itself
 on grids with repeated points or on many rounded samples, brute-force grids built from
 the Gaussians directly, and seed-by-seed solves."""
 
@@ -10,12 +10,14 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from apbi_lite import gaussian, paper_task, solve
+from apbi_lite import task as task_module
 from apbi_lite.algorithm import apbi
+from apbi_lite.convergence import survey, tables
 from apbi_lite.errors import InputError
+from apbi_lite.exact import closed_form, dense_grid, grid_samples
 from apbi_lite.readings import DEFAULT, OPTIONS, Reading
-from apbi_lite.references import closed_form, dense_grid, grid_samples
 from apbi_lite.sampling import uniform_samples
-from apbi_lite import survey
+from apbi_lite.walkthrough import tables as walkthrough_tables
 
 TASK = paper_task()
 
@@ -144,7 +146,7 @@ def test_which_readings_reproduce_the_papers_optimum():
 
 def test_format_readings_table_has_a_line_per_row_and_marks_the_default():
     rows = survey.readings_table(TASK, seeds=0)
-    text = survey.format_readings_table(rows)
+    text = tables.format_readings_table(rows)
     lines = text.splitlines()
     assert len(lines) == 2 + len(rows)
     assert sum(line.startswith("*") for line in lines) == 1
@@ -165,18 +167,18 @@ def test_density_sweep_rises_toward_the_limit():
     y = [r.optimum[1] for r in rows]
     assert all(a < b for a, b in zip(y, y[1:]))
     np.testing.assert_array_equal(rows[-1].optimum, closed_form(TASK))
-    assert "limit" in survey.format_density_sweep(rows)
+    assert "limit" in tables.format_density_sweep(rows)
 
 
 def test_only_gamma_times_density_matters():
     """APBI on the 1 mm grid with every point twice and gamma 0.45 is APBI on the plain
     grid with gamma 0.9: the summed backup doubles, gamma halves."""
-    twice = apbi(survey.with_gamma(TASK, 0.45), repeated_grid(2))
-    once = apbi(survey.with_gamma(TASK, 0.9), repeated_grid(1))
+    twice = apbi(task_module.with_gamma(TASK, 0.45), repeated_grid(2))
+    once = apbi(task_module.with_gamma(TASK, 0.9), repeated_grid(1))
     for a in range(3):
         np.testing.assert_allclose(twice.values[a][::2], once.values[a], rtol=1e-12)
-    np.testing.assert_allclose(closed_form(survey.with_gamma(TASK, 0.45), DEFAULT, 2.0),
-                               closed_form(survey.with_gamma(TASK, 0.9), DEFAULT, 1.0), atol=1e-9)
+    np.testing.assert_allclose(closed_form(task_module.with_gamma(TASK, 0.45), DEFAULT, 2.0),
+                               closed_form(task_module.with_gamma(TASK, 0.9), DEFAULT, 1.0), atol=1e-9)
 
 
 def test_gamma_sweep_limit_does_not_depend_on_gamma():
@@ -184,7 +186,7 @@ def test_gamma_sweep_limit_does_not_depend_on_gamma():
     for r in rows:
         np.testing.assert_allclose(r.limit, closed_form(TASK), atol=1e-9)
     assert rows[0].at_1_per_mm[0] > rows[-1].at_1_per_mm[0]  # less gamma, more pull from the reward
-    assert "1 mm grid" in survey.format_gamma_sweep(rows)
+    assert "1 mm grid" in tables.format_gamma_sweep(rows)
 
 
 def test_horizon_orders_last_axis_has_no_backup():
@@ -198,11 +200,11 @@ def test_horizon_orders_last_axis_has_no_backup():
 
 
 def test_reordered_keeps_each_axis_its_sensors():
-    t = survey.reordered(TASK, ("z", "y", "x"))
+    t = task_module.reordered(TASK, ("z", "y", "x"))
     assert t.axes == ("z", "y", "x")
     assert t.main == TASK.main and t.observers == TASK.observers and t.ranges == TASK.ranges
     with pytest.raises(InputError, match="permutation"):
-        survey.reordered(TASK, ("x", "y"))
+        task_module.reordered(TASK, ("x", "y"))
 
 
 def test_without_backup_is_definition_6_read_literally():
@@ -220,7 +222,7 @@ def test_without_backup_is_definition_6_read_literally():
 def test_sensor_table_shows_the_gaussians_apbi_uses():
     from apbi_lite.algorithm import SensorGaussians
 
-    text = survey.sensor_table(TASK, DEFAULT)
+    text = walkthrough_tables.sensor_table(TASK, DEFAULT)
     g = SensorGaussians.of(TASK, DEFAULT)
     main = text.splitlines()[2]
     assert main.startswith("main") and f"{g.main_mean[1]:.2f}" in main and f"{g.main_sd[1]:.2f}" in main
@@ -228,21 +230,21 @@ def test_sensor_table_shows_the_gaussians_apbi_uses():
 
 
 def test_format_horizon_orders_marks_the_orders_that_reproduce():
-    text = survey.format_horizon_orders(survey.horizon_orders(TASK))
+    text = tables.format_horizon_orders(survey.horizon_orders(TASK))
     assert sum(line.endswith("yes") for line in text.splitlines()) == 2
     assert text.splitlines()[1].startswith("x -> y -> z")
 
 
 def test_format_reproducing_lists_exactly_the_reproducing_readings():
     rows = survey.readings_table(TASK, seeds=0)
-    lines = survey.format_reproducing(rows).splitlines()
+    lines = tables.format_reproducing(rows).splitlines()
     listed = lines[1:-1]
     assert len(listed) == sum(r.reproduces for r in rows) > 0
     default = next(r for r in rows if r.reading == DEFAULT)
     assert any(line.split()[:2] == ["2-sigma", "sum/sum/1mm"] and f"y {default.margin[1]:+.3f}" in line for line in listed)
     assert lines[-1] == f"readings whose 1 mm grid gives y = 43: {sum(r.grid_1mm[1] == 43 for r in rows)} of {len(rows)}"
     shared = survey.readings_table(TASK, [DEFAULT], seeds=20, samples=300)
-    assert survey.format_reproducing(shared).splitlines()[-1].endswith(f"300-sample pick is (37, 43, 40): {shared[0].share_at_n:.1%}")
+    assert tables.format_reproducing(shared).splitlines()[-1].endswith(f"300-sample pick is (37, 43, 40): {shared[0].share_at_n:.1%}")
 
 
 def test_compare_rows_sees_a_change_and_no_change():

@@ -14,8 +14,7 @@ import pytest
 
 import apbi_lite
 from apbi_lite.errors import InputError
-from apbi_lite.robot import plan_pour
-from apbi_lite.robot import command
+from apbi_lite.robot import command, plan_pour
 from apbi_lite.robot.scene import live_servers, pour_page, visualizer
 
 JSON_KEYS = {"policy", "waypoints", "max_position_error_mm", "max_rotation_error_deg", "max_joint_step_deg",
@@ -77,15 +76,15 @@ def test_a_failed_pour_writes_no_file(tmp_path, monkeypatch, trajectory):
     def broken_page(*args):
         raise RuntimeError("scene export failed")
 
-    monkeypatch.setattr("apbi_lite.robot.trajectory.plan_pour", lambda policy: trajectory)
-    monkeypatch.setattr("apbi_lite.robot.scene.pour_page", broken_page)
+    monkeypatch.setattr("apbi_lite.robot.command.plan_pour", lambda policy: trajectory)
+    monkeypatch.setattr("apbi_lite.robot.command.pour_page", broken_page)
     with pytest.raises(RuntimeError):
         command.run(_pour_args("--out", str(tmp_path / "pour.html")))
     assert list(tmp_path.iterdir()) == []
 
 
 def test_pour_bad_input_names_the_field(tmp_path, monkeypatch, trajectory):
-    monkeypatch.setattr("apbi_lite.robot.trajectory.plan_pour", lambda policy: trajectory)
+    monkeypatch.setattr("apbi_lite.robot.command.plan_pour", lambda policy: trajectory)
     blocker = tmp_path / "file"
     blocker.write_text("")
     with pytest.raises(InputError) as caught:
@@ -116,7 +115,7 @@ def test_importing_the_package_and_building_the_pour_parser_loads_no_heavy_modul
 
 def test_the_committed_notebook_leaves_the_scene_out_and_stays_small():
     """Notebook 07 is committed executed with APBI_LITE_INLINE_SCENE=0 (see scene.notebook_html)."""
-    path = Path(__file__).resolve().parents[1] / "notebooks" / "07_arm_pour.ipynb"
+    path = Path(__file__).resolve().parents[2] / "notebooks" / "07_arm_pour.ipynb"
     if not path.exists():
         pytest.skip("notebook 07 not found next to the tests")
     assert path.stat().st_size < 1_000_000

@@ -1,0 +1,243 @@
+"""The adaptive schemes: each spends exactly ``budget`` evaluations of one axis's
+objective and returns every point it evaluated (:class:`SearchTrace`).
+
+:data:`SCHEME_INFO` holds each one's idea and what it assumes; :data:`SCHEMES` their
+names. They draw their points from uniforms given up front (one row per seed), so seeds
+vectorise and a seed's result does not depend on the seeds beside it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from .objective import AxisProblem, draw_mixture, mixture_log_density, truncated_normal
+
+#: The adaptive schemes, by name (``solve(..., method="adaptive", scheme=NAME)``).
+SCHEMES = ("belief", "refine", "cem")
+
+
+#: The scheme used when none is named: the best on Table 1 and on the two-peak and edge
+#: tasks (it fails on the apart task; see the benchmark).
+DEFAULT_SCHEME = "belief"
+
+
+def round_sizes(budget: int, first: int, step: int) -> list[int]:
+    """Split ``budget`` evaluations into a first round of ``first`` and later rounds of
+    about ``step`` each (the remainder spread over them): the sizes sum to ``budget``."""
+    first = max(1, min(budget, first))
+    rest = budget - first
+    if rest == 0:
+        return [first]
+    n = max(1, math.ceil(rest / step))
+    return [first] + [rest // n + (1 if i < rest % n else 0) for i in range(n)]
+
+
+def _top(values: np.ndarray, m: int) -> np.ndarray:
+    """Indices (..., m) of the m largest values along the last axis, best first; ties
+    go to the earlier point (a stable sort of the negated values)."""
+    return np.argsort(-values, axis=-1, kind="stable")[..., :m]
+
+
+@dataclass
+class SearchTrace:
+    """One axis's search over seeds: every evaluated point, its log V and its round."""
+
+    points: np.ndarray  # (seeds, budget) mm
+    log_values: np.ndarray  # (seeds, budget)
+    rounds: np.ndarray  # (budget,) the round each evaluation belongs to
+
+    def best_index(self) -> np.ndarray:
+        return _top(self.log_values, 1)[..., 0]
+
+    def best(self) -> np.ndarray:
+        """The pick: the best point evaluated, per seed (seeds,)."""
+        return np.take_along_axis(self.points, self.best_index()[..., None], axis=-1)[..., 0]
+
+
+class _Recorder:
+    """Collects a scheme's rounds so that the points it evaluates are the trace."""
+
+    def __init__(self, problem: AxisProblem):
+        self.problem = problem
+        self.points: list[np.ndarray] = []
+        self.log_values: list[np.ndarray] = []
+        self.rounds: list[np.ndarray] = []
+
+    def evaluate(self, x: np.ndarray) -> np.ndarray:
+        x = np.clip(x, self.problem.lo, self.problem.hi)
+        v = self.problem.objective(x)
+        self.rounds.append(np.full(x.shape[-1], len(self.points)))
+        self.points.append(x)
+        self.log_values.append(v)
+        return v
+
+    def so_far(self) -> tuple[np.ndarray, np.ndarray]:
+        return np.concatenate(self.points, axis=-1), np.concatenate(self.log_values, axis=-1)
+
+    def trace(self) -> SearchTrace:
+        x, v = self.so_far()
+        return SearchTrace(x, v, np.concatenate(self.rounds))
+
+
+def _uniform_sweep(u: np.ndarray, lo: float, hi: float) -> np.ndarray:
+    """k points stratified over [lo, hi]: one uniform draw in each of k equal strata."""
+    k = u.shape[-1]
+    return lo + (np.arange(k) + u) * (hi - lo) / k
+
+
+def search_belief(problem: AxisProblem, budget: int, uniforms: np.ndarray, kernels: int = 10) -> SearchTrace:
+    """Importance sampling from the belief, then population Monte Carlo.
+
+    Round 0 spends half the budget on draws from the observers' belief mixture
+    (Definition 4, equal weight per observer, truncated to the interval). Each later
+    round draws from Gaussian kernels at the ``kernels`` points so far with the largest
+    importance weights V/q (q: the density a point was drawn from), each kernel weighted
+    by its point's weight, as wide as the narrowest observer's sd in round 1 and halving
+    each round after.
+    """
+    rec = _Recorder(problem)
+    sizes = round_sizes(budget, math.ceil(budget / 2), 5)
+    lo, hi = problem.lo, problem.hi
+    means, sds = problem.belief_means, problem.belief_sds
+    w0 = np.full(means.size, 1.0 / means.size)
+    k = sizes[0]
+    x = draw_mixture(uniforms[:, :k, 0], uniforms[:, :k, 1], w0, means, sds, lo, hi)
+    log_q = [mixture_log_density(x, w0, means, sds, lo, hi)]
+    rec.evaluate(x)
+    start, width = k, 2.0 * float(sds.min())
+    for k in sizes[1:]:
+        width /= 2.0
+        pts, log_v = rec.so_far()
+        log_w = log_v - np.concatenate(log_q, axis=-1)
+        heaviest = _top(log_w, min(kernels, log_w.shape[-1]))
+        pts, log_w = np.take_along_axis(pts, heaviest, axis=-1), np.take_along_axis(log_w, heaviest, axis=-1)
+        top = log_w.max(axis=-1, keepdims=True)
+        w = np.exp(log_w - np.where(np.isfinite(top), top, 0.0))
+        w = np.where(w.sum(axis=-1, keepdims=True) > 0, w, 1.0)  # every value underflowed: weigh all alike
+        w = w / w.sum(axis=-1, keepdims=True)
+        kernel = np.full(pts.shape, width)
+        u = uniforms[:, start:start + k]
+        x = draw_mixture(u[..., 0], u[..., 1], w, pts, kernel, lo, hi)
+        log_q.append(mixture_log_density(x, w, pts, kernel, lo, hi))
+        rec.evaluate(x)
+        start += k
+    return rec.trace()
+
+
+def search_refine(problem: AxisProblem, budget: int, uniforms: np.ndarray) -> SearchTrace:
+    """Successive refinement: a stratified sweep, then a window zooming in on the best.
+
+    Round 0 spends a third of the budget on one random point in each of equal strata of
+    the interval. Each later round puts its k points one per stratum of a window around
+    the best point so far (clipped to the interval); the first window reaches one sweep
+    stratum either side, and each next one reaches one stratum of the last window.
+    """
+    rec = _Recorder(problem)
+    sizes = round_sizes(budget, math.ceil(budget / 3), 5)
+    lo, hi = problem.lo, problem.hi
+    k = sizes[0]
+    rec.evaluate(_uniform_sweep(uniforms[:, :k, 0], lo, hi))
+    start, half = k, (hi - lo) / k
+    for k in sizes[1:]:
+        pts, log_v = rec.so_far()
+        centre = np.take_along_axis(pts, _top(log_v, 1), axis=-1)
+        a, b = np.maximum(centre - half, lo), np.minimum(centre + half, hi)
+        rec.evaluate(a + (np.arange(k) + uniforms[:, start:start + k, 0]) / k * (b - a))
+        start += k
+        half = 2.0 * half / k
+    return rec.trace()
+
+
+def cem_refit(points: np.ndarray, log_values: np.ndarray, n_elite: int) -> tuple[np.ndarray, np.ndarray]:
+    """The cross-entropy update: mean and (population, ddof=0) sd of the ``n_elite``
+    points with the highest values, along the last axis. Returns (mean, sd), each (...,)."""
+    elite = np.take_along_axis(points, _top(log_values, n_elite), axis=-1)
+    return elite.mean(axis=-1), elite.std(axis=-1)
+
+
+def search_cem(problem: AxisProblem, budget: int, uniforms: np.ndarray, elite_share: float = 0.3,
+               smoothing: float = 0.5, min_sd: float = 0.05) -> SearchTrace:
+    """The cross-entropy method with one Gaussian.
+
+    Round 0 spends a third of the budget on a stratified sweep (the uniform start, drawn
+    one point per stratum), and the first Gaussian is the mean and sd of its elite (the
+    best ``elite_share`` of it). After each later round the Gaussian moves to the mean
+    and sd of that round's elite plus the best point so far, averaged with the previous
+    Gaussian (weight ``smoothing`` on the new fit); each round draws from the Gaussian
+    truncated to the interval. ``elite_share`` and ``smoothing`` were chosen on Table 1
+    from a small grid (0.3 or 0.5; 0.5, 0.7 or 1).
+    """
+    rec = _Recorder(problem)
+    sizes = round_sizes(budget, math.ceil(budget / 3), 5)
+    lo, hi = problem.lo, problem.hi
+    k = sizes[0]
+    x = _uniform_sweep(uniforms[:, :k, 0], lo, hi)
+    v = rec.evaluate(x)
+    start = k
+    mean: np.ndarray | None = None
+    sd: np.ndarray | None = None
+    for k in sizes[1:]:
+        n_elite = max(1, math.ceil(elite_share * x.shape[-1]))
+        elite = np.take_along_axis(x, _top(v, n_elite), axis=-1)
+        if mean is None or sd is None:
+            mean, sd = elite.mean(axis=-1), np.maximum(elite.std(axis=-1), min_sd)
+        else:
+            pts, log_v = rec.so_far()
+            elite = np.concatenate([elite, np.take_along_axis(pts, _top(log_v, 1), axis=-1)], axis=-1)
+            mean = smoothing * elite.mean(axis=-1) + (1 - smoothing) * mean
+            sd = np.maximum(smoothing * elite.std(axis=-1) + (1 - smoothing) * sd, min_sd)
+        x = truncated_normal(uniforms[:, start:start + k, 0], mean[:, None], sd[:, None], lo, hi)
+        v = rec.evaluate(x)
+        start += k
+    return rec.trace()
+
+
+@dataclass(frozen=True)
+class Scheme:
+    """A scheme: its search function and what a teacher should know about it."""
+
+    name: str
+    search: Callable[[AxisProblem, int, np.ndarray], SearchTrace]
+    idea: str  # two sentences
+    assumes: str
+    peaks: str  # "one" or "several"
+    uses_sensors: bool
+
+
+SCHEME_INFO: dict[str, Scheme] = {
+    "belief": Scheme(
+        "belief", search_belief,
+        "Spend half the budget where the observers believe the demonstrator is (their Gaussians, Definition 4), "
+        "weighting each point by its value over the density it was drawn from (importance sampling). Then redraw "
+        "around the ten heaviest points with kernels that halve in width each round (population Monte Carlo).",
+        "every peak of the value lies where some observer's belief puts mass; it reads the task's sensor intervals. "
+        "Several peaks are fine: each observer seeds its own",
+        "several", True),
+    "refine": Scheme(
+        "refine", search_refine,
+        "Sweep the interval with one random point per equal stratum (a third of the budget). Then put each round's "
+        "points one per stratum of a window around the best point so far, the window shrinking to one stratum of "
+        "the last.",
+        "the peak that looks best at the sweep's spacing (15 mm for 10 strata over 150 mm) is the best peak: "
+        "a narrow tall peak beside a broad lower one is missed",
+        "one", False),
+    "cem": Scheme(
+        "cem", search_cem,
+        "Sweep the interval (a third of the budget) and fit one Gaussian to its best 30%. Each round draws from the "
+        "Gaussian and refits it to that round's best 30% and the best point so far, so the search contracts onto "
+        "the peak its elite points share.",
+        "one peak, seen from both sides: the Gaussian's mean moves only as far as its elite points, so it crawls "
+        "towards a peak at the edge of the range and settles between two peaks or on the broader one",
+        "one", False),
+}
+
+
+def check_scheme(scheme) -> str:
+    if scheme not in SCHEMES:
+        raise InputError("scheme", f"unknown scheme {scheme!r}; choose from {', '.join(SCHEMES)}")
+    return scheme

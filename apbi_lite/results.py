@@ -1,0 +1,200 @@
+"""What every method returns: a :class:`Solution` for one policy, a :class:`Study` over
+seeds with one :class:`CountStats` row per sample count or budget, and
+:func:`share_within`, the one definition of "within mm on every axis".
+
+A uniform run is counted in ``samples`` (the paper's n, Definition 2); an adaptive one in
+``budget`` (value-function evaluations per axis). Each result sets the one that applies
+and leaves the other None; ``evaluations`` is whichever is set, what a plot's x-axis shows.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .paper import TABLE2
+from .readings import Reading
+from .task import Task, paper_task
+
+#: Picks on a whole-mm lattice sit exactly 1 or 2 mm from whole-mm references; this
+#: keeps float round-off from moving them across the line.
+WITHIN_TOLERANCE = 1e-9
+
+
+def share_within(errors: np.ndarray, mm: float, per_axis: bool = False) -> Any:
+    """The share of seeds (axis 0 of ``errors``, pick minus reference, mm) whose error is
+    at most ``mm`` on every axis (the last axis); ``per_axis``: one share per axis.
+
+    Returns a float for (seeds, axes) errors, an array when ``errors`` has more
+    dimensions (e.g. (seeds, counts, axes) gives one share per count)."""
+    close = np.abs(np.asarray(errors, dtype=float)) <= mm + WITHIN_TOLERANCE
+    share = np.mean(close if per_axis else np.all(close, axis=-1), axis=0)
+    return float(share) if np.ndim(share) == 0 else share
+
+
+@dataclass(frozen=True)
+class Solution:
+    """A policy and how it was found. ``samples`` and ``values`` hold, per axis, the
+    points the method evaluated and V at each (empty for the closed form)."""
+
+    task: Task
+    policy: dict[str, float]
+    method: str
+    reading: Reading
+    n_samples: int | None = None  # uniform: the samples drawn per axis
+    budget: int | None = None  # adaptive: the evaluations per axis
+    seed: int | None = None
+    scheme: str | None = None  # adaptive: the scheme
+    step: float | None = None  # dense: the grid step, mm
+    samples: dict[str, np.ndarray] = field(default_factory=dict)
+    values: dict[str, np.ndarray] = field(default_factory=dict)
+
+    def as_array(self) -> np.ndarray:
+        """The policy as an (axes,) array in the task's axis order."""
+        return np.array([self.policy[a] for a in self.task.axes])
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready summary (what ``apbi-lite solve --json`` prints)."""
+        return {
+            "policy": dict(self.policy),
+            "method": self.method,
+            "samples": self.n_samples,
+            "budget": self.budget,
+            "seed": self.seed,
+            "step_mm": self.step,
+            "scheme": self.scheme,
+            "reading": self.reading.to_dict(),
+        }
+
+
+@dataclass(frozen=True)
+class CountStats:
+    """One sample count (or budget): every seed's pick and its error against the
+    continuous optimum, in mm."""
+
+    samples: int | None  # uniform sampling: n
+    budget: int | None  # adaptive: evaluations per axis
+    picks: np.ndarray  # (seeds, axes)
+    errors: np.ndarray  # (seeds, axes), pick - continuous optimum
+    target: np.ndarray  # (axes,), the optimum of the objective at this sample density
+    drift_mm: float  # distance from the target to the continuous optimum
+
+    @property
+    def evaluations(self) -> int:
+        """Value-function evaluations per axis: the samples, or the budget."""
+        count = self.samples if self.samples is not None else self.budget
+        assert count is not None, "a row counts samples or a budget"
+        return count
+
+    @property
+    def distance(self) -> np.ndarray:
+        """Euclidean error per seed (mm)."""
+        return np.sqrt(np.square(self.errors).sum(axis=1))
+
+    @property
+    def median_error_mm(self) -> float:
+        return float(np.median(self.distance))
+
+    @property
+    def p95_error_mm(self) -> float:
+        return float(np.percentile(self.distance, 95))
+
+    def within(self, mm: float) -> float:
+        """The share of seeds whose pick is within ``mm`` of the optimum on every axis."""
+        return float(share_within(self.errors, mm))
+
+    def to_dict(self, axes: Sequence[str]) -> dict[str, Any]:
+        count = {"samples": self.samples} if self.samples is not None else {"budget": self.budget}
+        return {
+            **count,
+            "median_error_mm": round(self.median_error_mm, 4),
+            "p95_error_mm": round(self.p95_error_mm, 4),
+            "within_1mm": round(self.within(1.0), 4),
+            "within_2mm": round(self.within(2.0), 4),
+            "median_abs_error_mm": {a: round(float(v), 4) for a, v in zip(axes, np.median(np.abs(self.errors), axis=0))},
+            "target_mm": {a: round(float(v), 4) for a, v in zip(axes, self.target)},
+            "drift_mm": round(self.drift_mm, 4),
+        }
+
+
+@dataclass(frozen=True)
+class Study:
+    """A study's rows (one per sample count or budget) with what they were measured against."""
+
+    task: Task
+    reading: Reading
+    seeds: np.ndarray
+    optimum: np.ndarray  # the continuous optimum (axes,)
+    rows: list[CountStats]
+    method: str = "uniform"  # or "adaptive": rows then count budgets
+    scheme: str | None = None  # the adaptive scheme
+
+    def row(self, n: int) -> CountStats:
+        """The row of n samples (or a budget of n)."""
+        for r in self.rows:
+            if r.evaluations == n:
+                return r
+        raise KeyError(n)
+
+    def settled_share(self, n: int, mm: float = 2.0) -> float:
+        """The paper's sense of "converged by n samples": the share of seeds whose pick at
+        n is within ``mm`` on every axis of their own pick at the study's largest count
+        (section 5.2 compares 54 samples with 300: "only differs 2mm")."""
+        return float(share_within(self.row(n).picks - self.rows[-1].picks, mm))
+
+    def records(self) -> list[dict[str, Any]]:
+        """One JSON-ready dict per row (``apbi-lite study --json``)."""
+        return [r.to_dict(self.task.axes) for r in self.rows]
+
+    @property
+    def counts_budgets(self) -> bool:
+        return self.method == "adaptive"
+
+    def table(self, seed_index: int = 0) -> str:
+        """Text shaped like Table 2 (one seed's picks) plus the statistics over seeds."""
+        axes = self.task.axes
+        adaptive = self.counts_budgets
+        paper = (self.method == "uniform" and self.task == paper_task()
+                 and {r.evaluations for r in self.rows} <= set(TABLE2))
+        places = 2 if adaptive or self.reading.rounding == "none" else 0
+        seed = int(self.seeds[seed_index])
+        title = {"uniform": "APBI sample-count study", "adaptive": f"adaptive sampling ({self.scheme}) study"}.get(
+            self.method, f"APBI sample-count study, {self.method}")
+        lines = [
+            f"{title}: {len(self.seeds)} seeds, reading {self.reading.label()}",
+            "continuous optimum (closed form): " + "  ".join(f"{a} {v:.2f}" for a, v in zip(axes, self.optimum)) + " mm",
+            "",
+        ]
+        head = f"{'' if adaptive else '# of':>7}  {'Output, seed ' + str(seed) + ' (mm)':<{7 * len(axes)}}"
+        sub = f"{'Budget' if adaptive else 'Samples':>7}  " + "".join(f"{a:>7}" for a in axes)
+        if paper:
+            head += f"  {'Paper (mm)':<{5 * len(axes)}}"
+            sub += "  " + "".join(f"{a:>5}" for a in axes)
+        head += f"  {'Error over seeds (mm)':<22}  {'Share within':<13}  Drift"
+        sub += f"  {'median':>10}{'p95':>12}  {'1 mm':>6} {'2 mm':>6}  {'(mm)':>5}"
+        lines += [head, sub]
+        for r in self.rows:
+            line = f"{r.evaluations:>7}  " + "".join(f"{v:>7.{places}f}" for v in r.picks[seed_index])
+            if paper:
+                line += "  " + "".join(f"{v:>5d}" for v in TABLE2[r.evaluations])
+            line += (f"  {r.median_error_mm:>10.2f}{r.p95_error_mm:>12.2f}  {r.within(1):>6.1%} {r.within(2):>6.1%}"
+                     f"  {r.drift_mm:>5.2f}")
+            lines.append(line)
+        return "\n".join(lines)
+
+    def csv(self) -> str:
+        """The records as CSV, one row per sample count (or budget)."""
+        count = "budget" if self.counts_budgets else "samples"
+        out = io.StringIO()
+        writer = csv.writer(out, lineterminator="\n")
+        writer.writerow([count, "median_error_mm", "p95_error_mm", "within_1mm", "within_2mm", "drift_mm",
+                         *(f"target_{a}_mm" for a in self.task.axes)])
+        for rec in self.records():
+            writer.writerow([rec[count], rec["median_error_mm"], rec["p95_error_mm"], rec["within_1mm"],
+                             rec["within_2mm"], rec["drift_mm"], *rec["target_mm"].values()])
+        return out.getvalue()

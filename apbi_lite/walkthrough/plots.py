@@ -1,0 +1,159 @@
+"""Figures and the explorer of notebooks 02-03: one axis's belief, reward and value
+curves (Definitions 4-6) and the three-step policy tree of Fig. 3. Each figure takes
+what :mod:`apbi_lite.walkthrough.curves` or :func:`apbi_lite.algorithm.apbi` computed
+and draws it; matplotlib and ipywidgets are imported when a figure or an explorer is made.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from .. import widgets
+from ..algorithm import Picks
+from ..errors import InputError
+from ..readings import DEFAULT, OPTIONS, Reading
+from ..task import Task, paper_task
+from .curves import AxisCurves, axis_curves, axis_index, sensor_window, with_axis_sensors
+
+#: One colour per observer, the same in every figure.
+OBSERVER_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown")
+
+
+def plot_belief_reward_value(task: Task, c: AxisCurves, reading: Reading = DEFAULT,
+                             window: tuple[float, float] | None = None):
+    """Two panels over one axis (``c``: :func:`~apbi_lite.walkthrough.curves.axis_curves`
+    of ``task`` under ``reading``): above, the reward R (main sensor) and each observer's
+    belief b_o, with the sensor intervals as bars; below, V_o per observer, their
+    combination V with its argmax marked, and the reward term alone (gamma = 0)."""
+    import matplotlib.pyplot as plt
+
+    axis, n = c.axis, c.n
+    a = task.axes.index(axis)
+    window = window or sensor_window(task, axis)
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(13, 7), sharex=True, constrained_layout=True)
+
+    top.plot(c.u, c.reward, color="black", lw=2.5, label="reward $R(u)$: main sensor")
+    for o, b in enumerate(c.beliefs):
+        top.plot(c.u, b, color=OBSERVER_COLOURS[o % len(OBSERVER_COLOURS)], lw=1.6,
+                 label=f"belief $b_{o + 1}(u) = Z_{o + 1}(u)$: observer {o + 1}")
+    peak = max(c.reward.max(), c.beliefs.max())
+    intervals = [(task.main[axis], "black")] + [(obs[axis], OBSERVER_COLOURS[o % len(OBSERVER_COLOURS)])
+                                                 for o, obs in enumerate(task.observers)]
+    for k, ((lo, hi), colour) in enumerate(intervals):
+        top.plot([lo, hi], [-0.04 * peak * (k + 1)] * 2, color=colour, lw=4, solid_capstyle="butt")
+    top.set(ylabel="density (1/mm)", ylim=(-0.05 * peak * (len(intervals) + 1), 1.1 * peak),
+            title=f"{axis}: sensor intervals (bars) become Gaussians, "
+                  f"{reading.sigma} rule: sd = width / {reading.sigma_divisor:.3g}")
+    top.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1))
+
+    for o, v in enumerate(c.values):
+        k = o + 1
+        bottom.plot(c.u, v, color=OBSERVER_COLOURS[o % len(OBSERVER_COLOURS)], lw=1, alpha=0.8,
+                    label=f"$V_{k} = b_{k}(R + \\gamma\\alpha'_{k})$, $\\alpha'_{k}$ = {c.alpha_next[o]:.3g}")
+    how = "sum over observers (Def. 6)" if reading.observations == "sum" else "best observer (Alg. 1-2)"
+    bottom.plot(c.u, c.value, color="black", lw=2.5, label=f"$V(u)$: {how}")
+    bottom.plot(c.u, c.no_backup, color="0.5", lw=1.5, ls="--", label="reward term alone ($\\gamma$ = 0)")
+    vmax = c.value.max()
+    bottom.axvline(c.argmax, color="tab:red", lw=1.2)
+    bottom.plot([c.argmax], [vmax], "o", color="tab:red", zorder=3)
+    bottom.annotate(f"argmax {c.argmax:.2f} mm", (c.argmax, vmax), textcoords="offset points", xytext=(6, -14),
+                    color="tab:red")
+    bottom.plot([c.argmax_no_backup], [c.no_backup.max()], "o", mfc="white", color="0.4", zorder=3,
+                label=f"argmax of the reward term: {c.argmax_no_backup:.2f} mm")
+    if a + 1 < len(task.axes):
+        nxt = f"backup from n = {n} samples of {task.axes[a + 1]} ({reading.backup})"
+    else:
+        nxt = "last horizon: alpha' = 0"
+    bottom.set(xlabel=f"{axis} (mm)", ylabel="value V", xlim=window, ylim=(0, 1.15 * vmax if vmax > 0 else 1),
+               title=f"value, gamma = {task.gamma:g}, {nxt}; {100 * c.backup_share:.0f}% of V at the argmax is backup")
+    bottom.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1))
+    for ax in (top, bottom):
+        ax.grid(alpha=0.3)
+    return fig
+
+
+def belief_reward_value_explorer(task: Task | None = None, axis: str = "x", n: int = 150):
+    """Sliders for one axis's sensor intervals, the sigma rule, gamma and the sample count
+    n; each change redraws :func:`plot_belief_reward_value` with the argmax marked."""
+    import ipywidgets as w
+    import matplotlib.pyplot as plt
+
+    task = task or paper_task()
+    axis_index(task, axis)
+    window = sensor_window(task, axis)
+
+    def interval_slider(description: str, value: tuple[float, float]):
+        return w.FloatRangeSlider(value=value, min=window[0], max=window[1], step=0.5, description=description,
+                                  continuous_update=False, readout_format=".1f",
+                                  style={"description_width": "initial"})
+
+    controls = {"main": interval_slider(f"main {axis} (mm)", task.main[axis])}
+    for o, obs in enumerate(task.observers):
+        controls[f"observer_{o + 1}"] = interval_slider(f"observer {o + 1} {axis} (mm)", obs[axis])
+    controls["sigma"] = w.Dropdown(options=OPTIONS["sigma"], value=DEFAULT.sigma, description="sigma rule")
+    controls["gamma"] = widgets.slider("gamma", task.gamma, 0.0, 0.99, 0.01)
+    controls["n"] = widgets.int_slider("samples n", n, 1, 1000)
+
+    def draw(main, sigma, gamma, n, **observers):
+        try:
+            changed = with_axis_sensors(task, axis, main, [observers[f"observer_{o + 1}"]
+                                                           for o in range(len(task.observers))], gamma)
+        except InputError as exc:
+            print(f"cannot draw: {exc}")
+            return
+        reading = DEFAULT.with_(sigma=sigma)
+        fig = plot_belief_reward_value(changed, axis_curves(changed, axis, reading, n), reading, window)
+        plt.show()
+        plt.close(fig)
+
+    return widgets.explorer(draw, **controls)
+
+
+def plot_policy_tree(task: Task, samples: Sequence[np.ndarray], picks: Picks, ax=None):
+    """Fig. 3's three-step policy tree for the given samples: one level per horizon, x at
+    the root, each level's samples in order of value; the picked sample of a level
+    branches into every sample of the next (T = 1: any next sample can be chosen), the
+    others' identical subtrees are cut short. The picked path is drawn in red and every
+    node carries its sample (mm) and V."""
+    import matplotlib.pyplot as plt
+
+    levels = len(task.axes)
+    sizes = [len(u) for u in samples]
+    if max(sizes) > 20:
+        raise InputError("samples", f"the tree is drawn for at most 20 samples per level, got {max(sizes)}")
+    index = np.asarray(picks.index).reshape(-1)
+    if ax is None:
+        _, ax = plt.subplots(figsize=(max(8.0, 1.35 * max(sizes) + 2), 2.2 * levels + 1.2), constrained_layout=True)
+    red, grey = "tab:red", "0.55"
+    root = (0.5, 0.0)
+    ax.plot(*root, "s", color="black", ms=10)
+    ax.annotate(f"start: choose {task.axes[0]}", root, textcoords="offset points", xytext=(0, 9), ha="center")
+    parent = root
+    for a, (axis, u) in enumerate(zip(task.axes, samples)):
+        u = np.asarray(u, dtype=float)
+        v = np.asarray(picks.values[a]).reshape(-1)
+        order = np.argsort(u, kind="stable")
+        xs = (np.arange(len(u)) + 0.5) / len(u)
+        y = -(a + 1.0)
+        for slot, k in enumerate(order):
+            picked = k == index[a]
+            ax.plot([parent[0], xs[slot]], [parent[1], y], color=red if picked else grey,
+                    lw=2.5 if picked else 0.8, zorder=1)
+            ax.plot(xs[slot], y, "o", ms=14, mfc=red if picked else "white", mec=red if picked else grey, zorder=2)
+            ax.annotate(f"{u[k]:g}", (xs[slot], y), ha="center", va="center", fontsize=7,
+                        color="white" if picked else "black", zorder=3)
+            ax.annotate(f"V={v[k]:.2g}", (xs[slot], y), textcoords="offset points", xytext=(0, -17), ha="center",
+                        fontsize=7, color=red if picked else "0.3", zorder=3,
+                        bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.85))
+            if not picked and a + 1 < levels:
+                ax.plot([xs[slot]] * 2, [y - 0.22, y - 0.42], color=grey, lw=0.8, ls=":", zorder=1)
+        ax.annotate(f"{axis} (h = {levels - a})", (-0.02, y), ha="right", va="center", fontweight="bold")
+        parent = (xs[list(order).index(index[a])], y)
+    path = ", ".join(f"{axis} = {np.asarray(u, dtype=float)[k]:g}" for axis, u, k in zip(task.axes, samples, index))
+    ax.set(xlim=(-0.12, 1.02), ylim=(-levels - 0.5, 0.4),
+           title=f"Three-step policy tree (Fig. 3), {sizes[0]} samples per level; picked: {path} mm\n"
+                 "(the unpicked nodes' subtrees, cut short, are the same: the backup does not depend on the sample)")
+    ax.axis("off")
+    return ax.figure
