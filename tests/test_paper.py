@@ -2,11 +2,11 @@
 
 import numpy as np
 
-from apbi_lite import TABLE2, paper_task, solve, study
+from apbi_lite import REPORTED_OPTIMUM, TABLE2, paper_task, solve, study
 from apbi_lite.exact import dense_grid
 from apbi_lite.readings import DEFAULT
 
-PAPER_OPTIMUM = np.array([37, 43, 40])
+PAPER_OPTIMUM = np.array(REPORTED_OPTIMUM)
 
 
 def round_half_up(v):
