@@ -12,7 +12,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ..adaptive import cem_refit
-from .checking import Feedback, first_mistake, run_check
+from .checking import Feedback, diagnose, run_check
 
 CemUpdate = Callable[[np.ndarray, np.ndarray, int], tuple[float, float]]
 
@@ -66,13 +66,12 @@ def check_cem_update(answer: CemUpdate) -> Feedback:
                 mean, sd = (float(v) for v in got)
             except (TypeError, ValueError):
                 return [f"{name}: return two numbers (mean, sd), got {got!r}"]
-            if np.allclose([mean, sd], expected, atol=1e-9):
-                continue
-            why = first_mistake([mean, sd], _MISTAKES, (points, values, n), lambda a, b: np.allclose(a, b, atol=1e-9))
+            why = diagnose([mean, sd], expected, lambda a, b: np.allclose(a, b, atol=1e-9), _MISTAKES,
+                           (points, values, n),
+                           f"expected mean {expected[0]:.4f} mm, sd {expected[1]:.4f} mm; "
+                           f"got mean {mean:.4f}, sd {sd:.4f}")
             if why:
                 return [f"{name}: {why}"]
-            return [f"{name}: expected mean {expected[0]:.4f} mm, sd {expected[1]:.4f} mm; "
-                    f"got mean {mean:.4f}, sd {sd:.4f}"]
         return []
 
     return run_check("cross-entropy update", compare,

@@ -51,6 +51,16 @@ def run_check(exercise: str, compare: Callable[[], list[str]], passed_note: str 
     return Feedback(exercise, True, True, [passed_note] if passed_note else [])
 
 
+def diagnose(got: Any, expected: Any, matches: Callable[[Any, Any], bool],
+             mistakes: Sequence[tuple[Callable[..., Any], str]], args: tuple, otherwise: str) -> str | None:
+    """What is wrong with the student's ``got``: None when it ``matches`` the expected
+    answer, else the message of the first known mistake it matches on ``args``, else
+    ``otherwise`` (say what was expected)."""
+    if matches(got, expected):
+        return None
+    return first_mistake(got, mistakes, args, matches) or otherwise
+
+
 def first_mistake(got: Any, mistakes: Sequence[tuple[Callable[..., Any], str]], args: tuple,
                   matches: Callable[[Any, Any], bool]) -> str | None:
     """The message of the first known mistake whose answer on ``args`` the student's

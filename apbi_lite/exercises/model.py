@@ -14,7 +14,7 @@ from .. import gaussian
 from ..algorithm import SensorGaussians, apbi, combine, observer_values
 from ..readings import DEFAULT, SIGMA_DIVISORS
 from ..task import Task, paper_task, task_from_dict
-from .checking import Feedback, first_mistake, run_check
+from .checking import Feedback, diagnose, run_check
 
 #: Notebook 03, exercise 1: the shared sample set whose picks the student predicts (mm).
 PREDICTION_SAMPLES = (34.0, 37.0, 40.0, 43.0, 46.0)
@@ -94,7 +94,8 @@ def _diagnose_gaussian(u, f, lo, hi, rule, mean, sd) -> list[str]:
     if abs(total - 1) > 1e-3 and abs(peak / want_peak - 1) > 1e-3 and abs(peak * s * math.sqrt(2 * math.pi) - 1) > 1e-3:
         # the factor in front is neither the right one nor the one that fits its own spread
         fronts = [(1.0, "its peak is 1: the factor 1 / (sigma sqrt(2 pi)) in front is missing (Definition 4)"),
-                  (want_peak / sd, "the factor in front is 1 / (sigma^2 sqrt(2 pi)): it should be 1 / (sigma sqrt(2 pi))"),
+                  (want_peak / sd, "the factor in front is 1 / (sigma^2 sqrt(2 pi)): "
+                                   "it should be 1 / (sigma sqrt(2 pi))"),
                   (1 / math.sqrt(2 * math.pi), "the factor in front is 1 / sqrt(2 pi): divide by sigma too"),
                   (want_peak * math.sqrt(2 * math.pi) / (2 * math.pi), "the factor in front is 1 / (2 pi sigma): "
                                                                        "it is 1 / (sigma sqrt(2 pi))")]
@@ -113,11 +114,14 @@ def _name_spread(s: float, sd: float, width: float, rule: str) -> str:
     want = f"the {rule} rule gives sd = width / {SIGMA_DIVISORS[rule]:.4g} = {sd:.4g}"
     for other, divisor in SIGMA_DIVISORS.items():
         if other != rule and abs(s / (width / divisor) - 1) < 1e-3:
-            return f"your sd is width / {divisor:.4g} = {s:.4g}, the {other} rule's; {want} (use the rule you are given)"
+            return (f"your sd is width / {divisor:.4g} = {s:.4g}, the {other} rule's; "
+                    f"{want} (use the rule you are given)")
     candidates = [
         (sd * sd, "your sd is sigma^2: use sigma itself in the exponent, (u - mu)^2 / (2 sigma^2)"),
-        (math.sqrt(sd), "your sd is sqrt(sigma): the exponent's denominator is 2 sigma^2, with sigma = width / divisor"),
-        (sd / math.sqrt(2), "your sd is sigma / sqrt(2): the exponent is -(u - mu)^2 / (2 sigma^2), you left out the 2"),
+        (math.sqrt(sd), "your sd is sqrt(sigma): the exponent's denominator is 2 sigma^2, "
+                        "with sigma = width / divisor"),
+        (sd / math.sqrt(2), "your sd is sigma / sqrt(2): the exponent is -(u - mu)^2 / (2 sigma^2), "
+                            "you left out the 2"),
         (sd * math.sqrt(2), "your sd is sigma sqrt(2): the exponent is -(u - mu)^2 / (2 sigma^2), not / (4 sigma^2)"),
         (width, "your sd is the whole width: divide the width by the rule's divisor"),
         (width * SIGMA_DIVISORS[rule], "you multiplied the width by the divisor: sd = width / divisor"),
@@ -193,12 +197,10 @@ def check_calc_val(answer: CalcValAnswer) -> Feedback:
             got = answer(u, R, gamma, U.copy(), Rn, Zn)
             if np.ndim(got) != 0:
                 return [f"{name}: return one number, alpha(u); yours has shape {np.shape(got)}"]
-            if _close(got, expected):
-                continue
-            why = first_mistake(got, _CALC_VAL_MISTAKES, (u, R, gamma, U, Rn, Zn), _close)
+            why = diagnose(got, expected, _close, _CALC_VAL_MISTAKES, (u, R, gamma, U, Rn, Zn),
+                           f"expected alpha(u) = {expected:.6g}, got {float(got):.6g}")
             if why:
                 return [f"{name}: {why}"]
-            return [f"{name}: expected alpha(u) = {expected:.6g}, got {float(got):.6g}"]
         return []
 
     return run_check("calcVal and its backup", compare,
@@ -236,7 +238,8 @@ def check_pick_prediction(answer: Callable[[], Mapping[str, float] | Sequence[fl
                 (u[np.argmax(g.reward(a, u))], "the sample where the main sensor's reward R is largest: V also "
                                                "weighs every observer's belief, V = sum_o b_o (R + gamma alpha'_o)"),
                 (u[np.argmax(g.belief(a, u).sum(axis=0))], "the sample where the observers' beliefs add up highest: "
-                                                           "V multiplies them by R + gamma alpha', the main sensor counts"),
+                                                           "V multiplies them by R + gamma alpha', "
+                                                           "the main sensor counts"),
                 (u[np.argmax(g.belief(a, u).max(axis=0))], "the peak of one observer's belief: V sums all observers "
                                                            "(Definition 6), each times R + gamma alpha'"),
             ]
@@ -261,7 +264,8 @@ def _other_task() -> Task:
     return task_from_dict(d)
 
 
-def _axis_value_mistakes(g: SensorGaussians, a: int, u: np.ndarray, u_next, gamma: float) -> list[tuple[np.ndarray, str]]:
+def _axis_value_mistakes(g: SensorGaussians, a: int, u: np.ndarray, u_next,
+                         gamma: float) -> list[tuple[np.ndarray, str]]:
     """What common slips in V_a(u) = sum_o b_o(u) (R(u) + gamma alpha'_o) would return."""
     b, R = g.belief(a, u), g.reward(a, u)
     if u_next is None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from functools import partial
 
 import numpy as np
 
@@ -13,7 +14,7 @@ from ..gaussian import from_interval
 from ..readings import DEFAULT, SIGMA_DIVISORS
 from ..sampling import uniform_samples
 from ..task import paper_task, with_gamma
-from .checking import Feedback, first_mistake, run_check
+from .checking import Feedback, diagnose, first_mistake, run_check
 
 # --- Notebook 04, exercise 1: the standard deviation under a sigma rule --------------
 
@@ -36,6 +37,15 @@ _SIGMA_MISTAKES: list[tuple[Callable[[float, float, str], float | None], str]] =
 ]
 
 
+def _same(a: float, b: float) -> bool:
+    return math.isclose(a, b, rel_tol=1e-9)
+
+
+def _wrong_and_same(expected: float, got: float, wrong: float) -> bool:
+    """``got`` is the mistake's answer, and that answer is not (by chance) the right one."""
+    return not math.isclose(wrong, expected, abs_tol=1e-12) and math.isclose(got, wrong, abs_tol=1e-12)
+
+
 def check_sigma(answer: Callable[[float, float, str], float]) -> Feedback:
     """Check ``answer(lo, hi, rule)``, the standard deviation of the Gaussian built from
     a sensor interval [lo, hi] (mm) under each sigma rule of :mod:`apbi_lite.readings`."""
@@ -45,13 +55,10 @@ def check_sigma(answer: Callable[[float, float, str], float]) -> Feedback:
             for lo, hi in _INTERVALS:
                 expected = float(from_interval(lo, hi, divisor)[1])
                 got = float(answer(lo, hi, rule))
-                if math.isclose(got, expected, rel_tol=1e-9):
-                    continue
-                why = first_mistake(got, _SIGMA_MISTAKES, (lo, hi, rule), lambda a, b: math.isclose(a, b, rel_tol=1e-9))
+                why = diagnose(got, expected, _same, _SIGMA_MISTAKES, (lo, hi, rule),
+                               f"expected {expected:.4f} mm (width / {divisor:.4g}), got {got:.4f}")
                 if why:
                     return [f"rule '{rule}', interval [{lo:g}, {hi:g}] mm: {why.format(rule=rule)}"]
-                return [f"rule '{rule}', interval [{lo:g}, {hi:g}] mm: expected {expected:.4f} mm "
-                        f"(width / {divisor:.4g}), got {got:.4f}"]
         return []
 
     return run_check("sigma rule", compare,
@@ -81,7 +88,8 @@ Y_CHANGES: dict[str, tuple[str, Callable[[], float], Callable[[], float], str]] 
         "in the limit the reward term vanishes on every axis with a next one, and gamma scales every "
         "backup term alike, so it cancels in the argmax"),
     "gamma 0.5 instead of 0.95, 1 sample per mm": (
-        "density 1/mm, gamma 0.95 vs 0.5", lambda: _y(density=1.0), lambda: _y(with_gamma(paper_task(), 0.5), density=1.0),
+        "density 1/mm, gamma 0.95 vs 0.5", lambda: _y(density=1.0),
+        lambda: _y(with_gamma(paper_task(), 0.5), density=1.0),
         "at a finite density only gamma x density matters: halving gamma is like halving the samples"),
     "observations max instead of sum": (
         "dense limit, observations 'sum' vs 'max'", lambda: _y(), lambda: _y(reading=DEFAULT.with_(observations="max")),
@@ -89,7 +97,8 @@ Y_CHANGES: dict[str, tuple[str, Callable[[], float], Callable[[], float], str]] 
         "below the sum's 42.53"),
     "per-axis sample sets instead of shared, 300 samples": (
         "300 samples, sample_sets 'shared' vs 'per-axis'",
-        lambda: _y(density=300 / 150), lambda: _y(reading=DEFAULT.with_(sample_sets="per-axis"), density=[2.0, 1.0, 2.0]),
+        lambda: _y(density=300 / 150),
+        lambda: _y(reading=DEFAULT.with_(sample_sets="per-axis"), density=[2.0, 1.0, 2.0]),
         "y's objective backs up from z's samples, and z's are still 300 on 0..150 mm; spreading y's own "
         "samples over 0..300 mm changes the density x backs up from, not y"),
 }
@@ -169,8 +178,7 @@ def check_share_within(answer: Callable[[np.ndarray, np.ndarray, float], float])
             got = float(answer(picks.copy(), optimum.copy(), mm))
             if math.isclose(got, expected, abs_tol=1e-12):
                 continue
-            why = first_mistake(got, _SHARE_MISTAKES, (picks, optimum, mm),  # a mistake that happens to be right is no mistake
-                                lambda a, b: not math.isclose(b, expected, abs_tol=1e-12) and math.isclose(a, b, abs_tol=1e-12))
+            why = first_mistake(got, _SHARE_MISTAKES, (picks, optimum, mm), partial(_wrong_and_same, expected))
             if why:
                 return [f"{name}: {why}"]
             return [f"{name}: expected {expected:.4f}, got {got:.4f}"]
@@ -220,12 +228,10 @@ def check_hit_probability(answer: Callable[..., float]) -> Feedback:
         for n, mm in cases:
             expected = hit_probability(n, mm, 150.0)
             got = float(answer(n, mm=mm, width=150.0))
-            if math.isclose(got, expected, rel_tol=1e-9):
-                continue
-            why = first_mistake(got, _HIT_MISTAKES, (n, mm, 150.0), lambda a, b: math.isclose(a, b, rel_tol=1e-9))
+            why = diagnose(got, expected, _same, _HIT_MISTAKES, (n, mm, 150.0),
+                           f"expected {expected:.4f}, got {got:.4f}")
             if why:
                 return [f"n = {n}, within {mm:g} mm: {why}"]
-            return [f"n = {n}, within {mm:g} mm: expected {expected:.4f}, got {got:.4f}"]
         return []
 
     note = "matches the closed form; the study's 1000 seeds (y within 1 mm): " + ", ".join(
