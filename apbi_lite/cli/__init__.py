@@ -1,4 +1,4 @@
-"""The ``apbi-lite`` command: ``solve``, ``study`` and ``pour`` (in ``apbi_lite.robot.command``).
+"""The ``apbi-lite`` command: ``solve``, ``study`` and ``pour`` (in :mod:`apbi_lite.cli.pour`).
 
 Bad input of any kind ends with one line on stderr that names the field and the
 problem, exit status 2, and nothing on stdout.
@@ -11,14 +11,15 @@ import json
 import os
 import sys
 
-from .adaptive import DEFAULT_BUDGET, DEFAULT_SCHEME, SCHEMES
-from .errors import InputError
-from .files import write_atomic
-from .paper import TABLE2_SAMPLES
-from .readings import DEFAULT, OPTIONS, Reading
-from .robot import command as pour_command
-from .solver import METHODS, STUDY_METHODS, solve, study
-from .task import Task, load_task, paper_task
+from ..adaptive import DEFAULT_BUDGET, DEFAULT_SCHEME, SCHEMES
+from ..convergence.plots import convergence_figure, png_bytes
+from ..errors import InputError
+from ..files import write_atomic
+from ..paper import TABLE2_SAMPLES
+from ..readings import DEFAULT, OPTIONS, Reading
+from ..solver import METHODS, STUDY_METHODS, solve, study
+from ..task import Task, load_task, paper_task
+from . import pour as pour_command
 
 
 class _Parser(argparse.ArgumentParser):
@@ -77,8 +78,6 @@ def _run_study(args) -> int:
     result = study(_task(args), samples=counts, seeds=args.seeds, reading=_reading(args), method=args.method,
                    scheme=args.scheme)
     if args.plot:
-        from .convergence.plots import convergence_figure, png_bytes  # matplotlib: only for a plot
-
         write_atomic(args.plot, png_bytes(convergence_figure(result)))
     if args.json:
         print(json.dumps(result.records()))

@@ -33,7 +33,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     p.add_argument("--samples", type=int, default=300, help="number of uniform samples (default 300)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--method", choices=METHODS, default="uniform", help="default: uniform")
-    p.add_argument("--out", metavar="FILE.html", default=DEFAULT_OUT, help=f"the animation page (default {DEFAULT_OUT})")
+    p.add_argument("--out", metavar="FILE.html", default=DEFAULT_OUT,
+                   help=f"the animation page (default {DEFAULT_OUT})")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
     return p
@@ -44,7 +45,8 @@ def pour_report(task_path: str | None, samples: int, seed: int, method: str, out
     the figures ``pour --json`` prints."""
     task = load_task(task_path) if task_path else paper_task()
     if set(task.axes) != {"x", "y", "z"}:
-        raise InputError("task", f"the pour needs the axes x, y, z (the lip position); this task has {', '.join(task.axes)}")
+        raise InputError("task", "the pour needs the axes x, y, z (the lip position); "
+                                 f"this task has {', '.join(task.axes)}")
     solution = solve(task, n_samples=samples, seed=seed, method=method)
     trajectory = plan_pour(solution.policy)
     page = pour_page(trajectory, task).encode()

@@ -8,7 +8,9 @@ policy, and the water lands where the policy puts it (or does not).
 - ``water``: where the stream lands.
 - ``scene``: the meshcat animation and its static HTML page.
 - ``plots``: the notebook's figures (joint angles, where the water lands).
-- ``command``: the ``apbi-lite pour`` subcommand.
+- ``tables``: the same landings as a table.
+
+The ``apbi-lite pour`` subcommand is :mod:`apbi_lite.cli.pour`.
 
 Importing this package loads neither torch, pytorch-kinematics nor meshcat; the
 functions load them on first use.

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from apbi_lite.errors import InputError
-from apbi_lite.robot.model import ARM_JOINTS, FLANGE_LINK, JOINT_LIMITS, SHOULDER_LINK, urdf_text
+from apbi_lite.robot.model import ARM_JOINTS, FLANGE_LINK, JOINT_LIMITS, SHOULDER_LINK, finger_angles, urdf_text
 
 if TYPE_CHECKING:
     import pytorch_kinematics as pk
@@ -236,7 +236,6 @@ def link_poses(q: ArrayLike, finger_closure: ArrayLike = 0.0) -> dict[str, np.nd
     """
     import torch
 
-    from apbi_lite.robot.model import finger_angles
 
     q = _joint_angles(q, "q")
     batch = q.shape[:-1]

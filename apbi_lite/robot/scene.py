@@ -145,7 +145,8 @@ def _add_glass(vis: meshcat.Visualizer, name: str, fill: float) -> None:
     column = FILL * GLASS_HEIGHT
     level = glass["level"]
     level.set_transform(_translation([0.0, 0.0, -GLASS_HEIGHT / 2 + 0.002]))
-    level["water"].set_object(g.Cylinder(column, INNER_RADIUS - 0.001), g.MeshLambertMaterial(color=0x1565C0, opacity=0.85))
+    level["water"].set_object(g.Cylinder(column, INNER_RADIUS - 0.001),
+                              g.MeshLambertMaterial(color=0x1565C0, opacity=0.85))
     level["water"].set_transform(_translation([0.0, 0.0, column / 2]) @ _rotation_y_to_z())
     level.set_property("scale", [1.0, 1.0, max(fill, HIDDEN)])
 
@@ -171,7 +172,8 @@ def _add_policy_frame(vis: meshcat.Visualizer, task: Task, origin: np.ndarray, l
     start = np.array([task.ranges[a][0] for a in ("x", "y", "z")]) / 1000.0
     vis["policy"]["axes"].set_object(g.triad(0.05))
     vis["policy"]["axes"].set_transform(_translation(origin))
-    vis["policy"]["range"].set_object(g.Box(list(span)), g.MeshBasicMaterial(color=0x888888, wireframe=True, opacity=0.5))
+    vis["policy"]["range"].set_object(g.Box(list(span)),
+                                      g.MeshBasicMaterial(color=0x888888, wireframe=True, opacity=0.5))
     vis["policy"]["range"].set_transform(_translation(origin + start + span / 2))
     vis["policy"]["pour point"].set_object(g.Sphere(0.004), g.MeshLambertMaterial(color=0xFFB000))
     vis["policy"]["pour point"].set_transform(_translation(lip))
@@ -248,7 +250,8 @@ def draw_pour(vis: meshcat.Visualizer, trajectory: PourTrajectory, task: Task) -
         frame["source"].set_transform(glass[i])
         left = 1.0 - waypoints.poured[i]
         frame["source"]["level"].set_property("scale", "vector3", [1.0, 1.0, max(left, HIDDEN)])
-        frame["target"]["level"].set_property("scale", "vector3", [1.0, 1.0, max(waypoints.poured[i] if inside else 0, HIDDEN)])
+        frame["target"]["level"].set_property("scale", "vector3",
+                                              [1.0, 1.0, max(waypoints.poured[i] if inside else 0, HIDDEN)])
         if puddle is not None:
             frame["puddle"].set_property("scale", "vector3", [max(waypoints.poured[i], HIDDEN)] * 2 + [1.0])
     start, end = waypoints.times[pour[0] - 1], waypoints.times[pour[-1]]

@@ -291,7 +291,8 @@ def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: in
             "policy",
             f"lip ({policy['x']:g}, {policy['y']:g}, {policy['z']:g}) mm: none of {len(tracks)} tracks gets through; "
             f"the furthest stops at waypoint {index} ({waypoints.phases[index]}, {_describe(targets[index])}), "
-            f"missing it by {position * 1000:.1f} mm and {math.degrees(rotation):.1f} deg after a {step:.1f} deg joint step",
+            f"missing it by {position * 1000:.1f} mm and {math.degrees(rotation):.1f} deg "
+            f"after a {step:.1f} deg joint step",
         )
     steps = np.max(np.abs(np.diff(tracks, axis=1)), axis=(1, 2))
     q = tracks[int(np.argmin(np.where(complete, steps, np.inf)))]
@@ -301,7 +302,8 @@ def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: in
     axis = glass[:3, 2]
     return PourTrajectory(
         policy=policy, layout=layout, waypoints=waypoints, q=q, position_error=position, rotation_error=rotation,
-        lip=lip_reached, glass_axis=axis, outcome=outcome(lip_reached, axis, np.array(layout.target), layout.rim_height),
+        lip=lip_reached, glass_axis=axis,
+        outcome=outcome(lip_reached, axis, np.array(layout.target), layout.rim_height),
     )
 
 

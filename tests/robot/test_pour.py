@@ -10,7 +10,8 @@ from test_kinematics import LIMITS, dh_flange
 import apbi_lite
 from apbi_lite.errors import InputError
 from apbi_lite.robot import Layout, UnreachablePoseError, plan_pour
-from apbi_lite.robot.plots import joint_angle_figure, landing_figure, outcome_table
+from apbi_lite.robot.plots import joint_angle_figure, landing_figure
+from apbi_lite.robot.tables import outcome_table
 from apbi_lite.robot.water import GRAVITY, STREAM_SPEED, outcome
 
 SHOULDER_HEIGHT = 0.346  # DH frame 0 above the base plate

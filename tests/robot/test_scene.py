@@ -13,8 +13,9 @@ import numpy as np
 import pytest
 
 import apbi_lite
+from apbi_lite.cli import pour as command
 from apbi_lite.errors import InputError
-from apbi_lite.robot import command, plan_pour
+from apbi_lite.robot import plan_pour
 from apbi_lite.robot.scene import live_servers, pour_page, visualizer
 
 JSON_KEYS = {"policy", "waypoints", "max_position_error_mm", "max_rotation_error_deg", "max_joint_step_deg",
@@ -76,15 +77,15 @@ def test_a_failed_pour_writes_no_file(tmp_path, monkeypatch, trajectory):
     def broken_page(*args):
         raise RuntimeError("scene export failed")
 
-    monkeypatch.setattr("apbi_lite.robot.command.plan_pour", lambda policy: trajectory)
-    monkeypatch.setattr("apbi_lite.robot.command.pour_page", broken_page)
+    monkeypatch.setattr("apbi_lite.cli.pour.plan_pour", lambda policy: trajectory)
+    monkeypatch.setattr("apbi_lite.cli.pour.pour_page", broken_page)
     with pytest.raises(RuntimeError):
         command.run(_pour_args("--out", str(tmp_path / "pour.html")))
     assert list(tmp_path.iterdir()) == []
 
 
 def test_pour_bad_input_names_the_field(tmp_path, monkeypatch, trajectory):
-    monkeypatch.setattr("apbi_lite.robot.command.plan_pour", lambda policy: trajectory)
+    monkeypatch.setattr("apbi_lite.cli.pour.plan_pour", lambda policy: trajectory)
     blocker = tmp_path / "file"
     blocker.write_text("")
     with pytest.raises(InputError) as caught:
@@ -105,7 +106,7 @@ def test_the_main_cli_runs_pour(tmp_path, capsys):
 def test_importing_the_package_and_building_the_pour_parser_loads_no_heavy_module():
     code = (
         "import argparse, sys, apbi_lite, apbi_lite.robot\n"
-        "from apbi_lite.robot.command import add_parser\n"
+        "from apbi_lite.cli.pour import add_parser\n"
         "add_parser(argparse.ArgumentParser().add_subparsers())\n"
         "print(sorted(m for m in ('torch', 'pytorch_kinematics', 'meshcat', 'matplotlib') if m in sys.modules))\n"
     )
