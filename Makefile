@@ -10,10 +10,11 @@ TORCH  := torch==2.13.0
 # book-assets/package-lock.json, so the built pages need no network.
 BOOK_JS := book-assets/node_modules/.package-lock.json
 
-.PHONY: help venv test study book notebooks student lab bench clean
+.PHONY: help venv lint test study book notebooks student lab bench clean
 
 help:
 	@echo "make book       execute every notebook and build the static HTML book (build/book/)"
+	@echo "make lint       ruff (package, tests, benchmarks, notebooks) and mypy (package)"
 	@echo "make test       unit tests, notebooks under nbval, and the browser checks"
 	@echo "make study      print the Table 2 study and write build/convergence.png"
 	@echo "make notebooks  re-execute the notebooks in place (refresh committed outputs)"
@@ -33,6 +34,10 @@ $(STAMP): pyproject.toml
 
 $(BOOK_JS): book-assets/package.json book-assets/package-lock.json
 	npm ci --prefix book-assets --no-audit --no-fund --loglevel=error
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/mypy
 
 test: $(STAMP) $(BOOK_JS)
 	$(PY) -m pytest tests notebooks --nbval-lax

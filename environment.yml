@@ -22,6 +22,8 @@ dependencies:
   - hypothesis>=6.80
   - nbval>=0.11
   - pyyaml>=6.0
+  - ruff>=0.6
+  - mypy>=1.10
   - pip:
       - pytorch-kinematics>=0.10
       - meshcat>=0.3.2

@@ -47,7 +47,7 @@ def apbi_literal(task: Task, samples: Sequence[Sequence[float]], reading: Readin
     H = len(task.axes)
     axis = {h: task.axes[H - h] for h in range(1, H + 1)}  # horizon h -> its axis
     U = {h: [float(u) for u in samples[H - h]] for h in range(1, H + 1)}
-    O = range(len(task.observers))
+    O = range(len(task.observers))  # noqa: E741 - the paper's set of observations O
     gamma = task.gamma
     R = {h: gaussian_function(task.main[axis[h]], reading.sigma_divisor) for h in U}
     B = {(h, o): gaussian_function(task.observers[o][axis[h]], reading.sigma_divisor) for h in U for o in O}

@@ -77,7 +77,8 @@ class Reading:
         for f in fields(self):
             value = getattr(self, f.name)
             if value not in OPTIONS[f.name]:
-                raise InputError(f"reading.{f.name}", f"unknown option {value!r}; choose from {', '.join(OPTIONS[f.name])}")
+                raise InputError(f"reading.{f.name}",
+                                 f"unknown option {value!r}; choose from {', '.join(OPTIONS[f.name])}")
 
     @property
     def sigma_divisor(self) -> float:

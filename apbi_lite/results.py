@@ -116,7 +116,8 @@ class CountStats:
             "p95_error_mm": round(self.p95_error_mm, 4),
             "within_1mm": round(self.within(1.0), 4),
             "within_2mm": round(self.within(2.0), 4),
-            "median_abs_error_mm": {a: round(float(v), 4) for a, v in zip(axes, np.median(np.abs(self.errors), axis=0))},
+            "median_abs_error_mm": {a: round(float(v), 4)
+                                    for a, v in zip(axes, np.median(np.abs(self.errors), axis=0))},
             "target_mm": {a: round(float(v), 4) for a, v in zip(axes, self.target)},
             "drift_mm": round(self.drift_mm, 4),
         }
@@ -167,7 +168,8 @@ class Study:
             self.method, f"APBI sample-count study, {self.method}")
         lines = [
             f"{title}: {len(self.seeds)} seeds, reading {self.reading.label()}",
-            "continuous optimum (closed form): " + "  ".join(f"{a} {v:.2f}" for a, v in zip(axes, self.optimum)) + " mm",
+            "continuous optimum (closed form): "
+            + "  ".join(f"{a} {v:.2f}" for a, v in zip(axes, self.optimum)) + " mm",
             "",
         ]
         head = f"{'' if adaptive else '# of':>7}  {'Output, seed ' + str(seed) + ' (mm)':<{7 * len(axes)}}"

@@ -51,7 +51,8 @@ def solve(task: Task | None = None, n_samples: int = 300, seed: int = 0, method:
         optimum = closed_form(task, reading)
         return Solution(task, dict(zip(task.axes, map(float, optimum))), method, reading)
     if method == "adaptive":
-        return solve_adaptive(task, scheme or DEFAULT_SCHEME, DEFAULT_BUDGET if budget is None else budget, seed, reading)
+        return solve_adaptive(task, scheme or DEFAULT_SCHEME, DEFAULT_BUDGET if budget is None else budget, seed,
+                              reading)
     raise InputError("method", f"unknown method {method!r}; choose from {', '.join(METHODS)}")
 
 

@@ -27,8 +27,8 @@ def main() -> None:
     print(f"{'n':>5} {'literal (ms)':>13} {'vectorised (ms)':>16} {'ratio':>8}")
     for n in (20, 54, 100, 150, 300):
         samples = uniform_samples(task, n, 0)
-        literal = best_of(lambda: apbi_literal(task, samples), repeat=1 if n > 100 else 3)
-        fast = best_of(lambda: apbi(task, samples), repeat=50)
+        literal = best_of(lambda samples=samples: apbi_literal(task, samples), repeat=1 if n > 100 else 3)
+        fast = best_of(lambda samples=samples: apbi(task, samples), repeat=50)
         print(f"{n:>5} {literal * 1e3:>13.1f} {fast * 1e3:>16.3f} {literal / fast:>7.0f}x")
 
     seconds = best_of(lambda: study(task, TABLE2_SAMPLES, 1000), repeat=3)
@@ -42,7 +42,8 @@ def main() -> None:
 
     code = ("import sys, time; t = time.perf_counter(); import apbi_lite, apbi_lite.cli; "
             "print(time.perf_counter() - t, [m for m in ('torch', 'meshcat') if m in sys.modules])")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split(maxsplit=1)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split(maxsplit=1)
     print(f"\nimport apbi_lite: {float(out[0]) * 1e3:.0f} ms; heavy modules loaded: {out[1].strip()} (target [])")
 
 

@@ -68,7 +68,8 @@ def _ikpy_solve(chain, targets: np.ndarray, seed: int = 0) -> np.ndarray:
     for target in targets:
         start = np.zeros(7)
         for _ in range(IKPY_RESTARTS):
-            full = chain.inverse_kinematics_frame(target, initial_position=np.r_[0.0, start, 0.0], orientation_mode="all")
+            full = chain.inverse_kinematics_frame(target, initial_position=np.r_[0.0, start, 0.0],
+                                                  orientation_mode="all")
             q = np.clip(full[1:8], JOINT_LIMITS[:, 0], JOINT_LIMITS[:, 1])
             position, rotation = pose_errors(q, target)
             if position < POSITION_TOLERANCE and rotation < ROTATION_TOLERANCE:

@@ -31,8 +31,8 @@ def open_offline(browser, path: Path):
     """Load a page with every non-file request refused; return the page and what went wrong."""
     context = browser.new_context()
     problems = []
-    context.route(lambda url: not url.startswith("file:"), lambda route: (problems.append(f"network: {route.request.url}"),
-                                                                         route.abort()))
+    context.route(lambda url: not url.startswith("file:"),
+                  lambda route: (problems.append(f"network: {route.request.url}"), route.abort()))
     page = context.new_page()
     page.on("console", lambda m: m.type == "error" and problems.append(f"console: {m.text}"))
     page.on("pageerror", lambda e: problems.append(f"script error: {e}"))

@@ -62,7 +62,8 @@ def test_study_text_json_and_csv():
 
 
 def test_adaptive_solve_and_study():
-    out = json.loads(run("solve", "--method", "adaptive", "--scheme", "cem", "--budget", 40, "--seed", 2, "--json").stdout)
+    out = json.loads(run("solve", "--method", "adaptive", "--scheme", "cem", "--budget", 40, "--seed", 2,
+                         "--json").stdout)
     assert out["method"] == "adaptive" and out["scheme"] == "cem" and out["budget"] == 40 and out["samples"] is None
     assert out["policy"] == solve(method="adaptive", scheme="cem", budget=40, seed=2).policy
     records = json.loads(run("study", "--method", "adaptive", "--budget", "10,30", "--seeds", 50, "--json").stdout)

@@ -38,8 +38,8 @@ def test_mixture_mode_is_the_global_maximum_by_brute_force():
         (mix,) = mixtures
         grid = np.linspace(mix.lo, mix.hi, 300_001)
         best = grid[np.argmax(mix(grid))]
-        polished = optimize.minimize_scalar(lambda u: -mix(u), bounds=(best - 1e-3, best + 1e-3), method="bounded",
-                                            options={"xatol": 1e-10}).x
+        polished = optimize.minimize_scalar(lambda u, mix=mix: -mix(u), bounds=(best - 1e-3, best + 1e-3),
+                                            method="bounded", options={"xatol": 1e-10}).x
         assert mix.mode() == pytest.approx(polished, abs=1e-6)
 
 

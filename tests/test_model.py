@@ -51,7 +51,8 @@ def test_interval_becomes_midpoint_and_rule_width():
 def test_product_of_gaussians_is_the_scaled_gaussian_pointwise():
     x = np.linspace(20, 60, 201)
     scale, m, s = gaussian.product(38.0, 2.0, 41.0, 3.0)
-    np.testing.assert_allclose(scale * gaussian.pdf(x, m, s), gaussian.pdf(x, 38, 2) * gaussian.pdf(x, 41, 3), rtol=1e-12)
+    np.testing.assert_allclose(scale * gaussian.pdf(x, m, s), gaussian.pdf(x, 38, 2) * gaussian.pdf(x, 41, 3),
+                               rtol=1e-12)
 
 
 def test_mass_is_the_integral_of_the_pdf():

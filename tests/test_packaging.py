@@ -4,13 +4,12 @@ package stays light (no torch, meshcat or matplotlib until they are used)."""
 import re
 import subprocess
 import sys
-
-import pytest
-
-tomllib = pytest.importorskip("tomllib")  # Python 3.11+; the package itself needs none of this
 from pathlib import Path
 
+import pytest
 import yaml
+
+tomllib = pytest.importorskip("tomllib")  # Python 3.11+; the package itself needs none of this
 
 ROOT = Path(__file__).resolve().parents[1]
 CONDA_NAMES = {"pytorch": "torch"}  # conda-forge name -> PyPI name

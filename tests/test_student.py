@@ -39,7 +39,8 @@ def test_feedback_says_what_happened():
         raise NotImplementedError
 
     assert str(run_check("belief", lambda: stub())).startswith("belief: not done yet")
-    assert str(run_check("belief", lambda: ["the mean is 40, not 39.5"])) == "belief: not quite\n  - the mean is 40, not 39.5"
+    assert (str(run_check("belief", lambda: ["the mean is 40, not 39.5"]))
+            == "belief: not quite\n  - the mean is 40, not 39.5")
     assert str(run_check("belief", lambda: [], "well done")) == "belief: correct\n  - well done"
     failing = run_check("belief", lambda: 1 / 0)
     assert failing.done and not failing.passed and "ZeroDivisionError" in str(failing)

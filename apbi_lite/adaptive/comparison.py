@@ -54,14 +54,16 @@ def compare(task: Task | None = None, budgets: Iterable[int] = (10, 20, 30, 50, 
     line per method as it finishes, with its wall time."""
     budgets = sorted(set(budgets))
     n_seeds = len(seed_list(seeds))
-    runs: list[tuple[str, Callable[[], Study]]] = [("uniform", partial(study_uniform_limit, task, budgets, seeds, reading))]
+    uniform = partial(study_uniform_limit, task, budgets, seeds, reading)
+    runs: list[tuple[str, Callable[[], Study]]] = [("uniform", uniform)]
     runs += [(s, partial(study_adaptive, task, budgets, seeds, s, reading)) for s in schemes]
     out = {}
     for name, make in runs:
         start = time.perf_counter()
         out[name] = make()
         if progress:
-            print(f"{name}: {len(budgets)} budgets x {n_seeds} seeds in {time.perf_counter() - start:.1f} s", flush=True)
+            print(f"{name}: {len(budgets)} budgets x {n_seeds} seeds in {time.perf_counter() - start:.1f} s",
+                  flush=True)
     return out
 
 
@@ -79,7 +81,8 @@ def failures(runs: Mapping[str, Mapping[str, Run]], mm: float = 1.0, share: floa
     out: dict[str, list[str]] = {}
     for name, by_scheme in runs.items():
         for s, result in by_scheme.items():
-            axes = [a for a, v in zip(result.task.axes, share_within(result.errors, mm, per_axis=True)) if v < share - 1e-12]
+            axes = [a for a, v in zip(result.task.axes, share_within(result.errors, mm, per_axis=True))
+                    if v < share - 1e-12]
             out.setdefault(s, [])
             if axes:
                 out[s].append(f"{name} ({', '.join(axes)})")

@@ -45,6 +45,6 @@ def format_evaluations(table: Mapping[str, Mapping[str, int | None]]) -> str:
     """task -> :func:`evaluations_needed` as text; "> N" where a method never holds up to N."""
     lines = [f"{'task':<9}" + "".join(f"{m:>16}" for m in EVALUATION_METHODS)]
     for name, needed in table.items():
-        lines.append(f"{name:<9}" + "".join(
-            f"{needed[m] if needed[m] is not None else f'> {largest}':>16}" for m, largest in EVALUATION_METHODS.items()))
+        lines.append(f"{name:<9}" + "".join(f"{needed[m] if needed[m] is not None else f'> {largest}':>16}"
+                                            for m, largest in EVALUATION_METHODS.items()))
     return "\n".join(lines)

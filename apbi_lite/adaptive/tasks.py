@@ -60,4 +60,5 @@ def apart_task() -> Task:
 
 
 #: The tasks the benchmark and the notebook measure every method on.
-TASKS: dict[str, Callable[[], Task]] = {"paper": paper_task, "two-peak": two_peak_task, "edge": edge_task, "apart": apart_task}
+TASKS: dict[str, Callable[[], Task]] = {"paper": paper_task, "two-peak": two_peak_task, "edge": edge_task,
+                                        "apart": apart_task}

@@ -239,7 +239,8 @@ def gamma_sweep(task: Task | None = None, gammas: Sequence[float] = (0.0, 0.5, 0
     rows = []
     for g in gammas:
         t = with_gamma(task, g)
-        rows.append(GammaRow(g, closed_form(t, reading), closed_form(t, reading, 1.0), dense_grid(t, 1.0, reading)[1].policy))
+        rows.append(GammaRow(g, closed_form(t, reading), closed_form(t, reading, 1.0),
+                             dense_grid(t, 1.0, reading)[1].policy))
     return rows
 
 

@@ -55,14 +55,16 @@ def format_density_sweep(rows: Sequence[DensityRow], axes: Sequence[str] = ("x",
         rho = "limit" if r.density is None else f"{r.density:g}"
         n = "inf" if r.samples is None else f"{r.samples:.0f}"
         lines.append(f"{rho:>10} {n:>9}  " + "".join(f"{v:>8.3f}" for v in r.optimum)
-                     + f"  {flip_margin(r.optimum[i]):>+9.3f}  " + "".join(f"{v:>4.0f} " for v in round_half_up(r.optimum))
+                     + f"  {flip_margin(r.optimum[i]):>+9.3f}  "
+                     + "".join(f"{v:>4.0f} " for v in round_half_up(r.optimum))
                      + "  " + "".join(f"{v:>4.0f} " for v in r.whole_mm).rstrip())
     return "\n".join(lines)
 
 
 def format_gamma_sweep(rows: Sequence[GammaRow], axes: Sequence[str] = ("x", "y", "z")) -> str:
     cols = lambda v, fmt: "".join(f"{x:{fmt}}" for x in v)  # noqa: E731
-    lines = [f"{'gamma':>5}  {'limit (dense samples)':<{8 * len(axes)}}  {'1 sample per mm':<{8 * len(axes)}}  1 mm grid",
+    lines = [f"{'gamma':>5}  {'limit (dense samples)':<{8 * len(axes)}}  "
+             f"{'1 sample per mm':<{8 * len(axes)}}  1 mm grid",
              f"{'':>5}  " + cols(axes, ">8") + "  " + cols(axes, ">8") + "  " + cols(axes, ">4")]
     for r in rows:
         lines.append(f"{r.gamma:>5.2f}  " + cols(r.limit, ">8.3f") + "  " + cols(r.at_1_per_mm, ">8.3f") + "  "
@@ -97,8 +99,8 @@ def format_reproducing(rows: Sequence[ReadingRow], samples: int = 300) -> str:
     lines.append(f"readings whose 1 mm grid gives y = {y:g}: {sum(r.grid_1mm[1] == y for r in rows)} of {len(rows)}")
     shares = [r.share_at_n for r in rows if r.share_at_n is not None]
     if shares:
-        lines.append(f"largest share of seeds whose {samples}-sample pick is ({', '.join(f'{v:g}' for v in rows[0].reported)}): "
-                     f"{max(shares):.1%}")
+        lines.append(f"largest share of seeds whose {samples}-sample pick is "
+                     f"({', '.join(f'{v:g}' for v in rows[0].reported)}): {max(shares):.1%}")
     return "\n".join(lines)
 
 
@@ -131,7 +133,8 @@ def key_figures(result: Study, counts: Sequence[int] = (54, 300), settle_mm: flo
     for n in counts:
         row = result.row(n)
         lines.append(f"{n:>7} {row.median_error_mm:>7.2f} {row.p95_error_mm:>6.2f} {row.within(1):>7.1%} "
-                     f"{row.within(2):>7.1%} {result.settled_share(n, settle_mm):>15.1%} {table2_share(result, n):>10.1%}")
+                     f"{row.within(2):>7.1%} {result.settled_share(n, settle_mm):>15.1%} "
+                     f"{table2_share(result, n):>10.1%}")
     return "\n".join(lines)
 
 
@@ -176,7 +179,8 @@ def spread_table(result: Study, counts: Sequence[int] | None = None) -> str:
              + " ".join(f"{a:>3}" for a in axes)]
     for row in result.rows if counts is None else [result.row(n) for n in counts]:
         d = row.distance
-        lines.append(f"{row.evaluations:>7} {np.percentile(d, 5):>6.2f} {np.median(d):>7.2f} {np.percentile(d, 95):>6.2f} "
-                     f"{d.max():>6.2f} {row.within(1):>7.1%} {row.within(2):>7.1%}   {'':>11} "
+        lines.append(f"{row.evaluations:>7} {np.percentile(d, 5):>6.2f} {np.median(d):>7.2f} "
+                     f"{np.percentile(d, 95):>6.2f} {d.max():>6.2f} {row.within(1):>7.1%} {row.within(2):>7.1%}   "
+                     f"{'':>11} "
                      + " ".join(f"{v:>3g}" for v in np.median(row.picks, axis=0)))
     return "\n".join(lines)

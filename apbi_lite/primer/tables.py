@@ -32,7 +32,7 @@ def model_tables(model: DiscretePOMDP) -> str:
         lines += [f"{r:<{width}}" + "".join(f"{x:>{width}.4g}" for x in row) for r, row in zip(rows, array)]
         return "\n".join(lines)
 
-    S, O = model.states, model.observations
+    S, O = model.states, model.observations  # noqa: E741 - the paper's S and O (states, observations)
     parts = [table("R[s, a]  (reward)", S, model.actions, model.R)]
     for a, action in enumerate(model.actions):
         parts.append(table(f"T[{action}, s, s']  (next state)", S, S, model.T[a]))

@@ -241,10 +241,13 @@ def test_format_reproducing_lists_exactly_the_reproducing_readings():
     listed = lines[1:-1]
     assert len(listed) == sum(r.reproduces for r in rows) > 0
     default = next(r for r in rows if r.reading == DEFAULT)
-    assert any(line.split()[:2] == ["2-sigma", "sum/sum/1mm"] and f"y {default.margin[1]:+.3f}" in line for line in listed)
-    assert lines[-1] == f"readings whose 1 mm grid gives y = 43: {sum(r.grid_1mm[1] == 43 for r in rows)} of {len(rows)}"
+    assert any(line.split()[:2] == ["2-sigma", "sum/sum/1mm"] and f"y {default.margin[1]:+.3f}" in line
+               for line in listed)
+    assert lines[-1] == (f"readings whose 1 mm grid gives y = 43: {sum(r.grid_1mm[1] == 43 for r in rows)} "
+                         f"of {len(rows)}")
     shared = survey.readings_table(TASK, [DEFAULT], seeds=20, samples=300)
-    assert tables.format_reproducing(shared).splitlines()[-1].endswith(f"300-sample pick is (37, 43, 40): {shared[0].share_at_n:.1%}")
+    last = tables.format_reproducing(shared).splitlines()[-1]
+    assert last.endswith(f"300-sample pick is (37, 43, 40): {shared[0].share_at_n:.1%}")
 
 
 def test_compare_rows_sees_a_change_and_no_change():

@@ -131,7 +131,7 @@ def pomdp_py_tabular(model: DiscretePOMDP) -> PomdpPyPeer:
     """Any package model rewritten as pomdp-py's tabular models, entry by entry."""
     S = [templates.SimpleState(s) for s in model.states]
     A = [templates.SimpleAction(a) for a in model.actions]
-    O = [templates.SimpleObservation(o) for o in model.observations]
+    O = [templates.SimpleObservation(o) for o in model.observations]  # noqa: E741 - the paper's O, beside S and A
     return PomdpPyPeer(
         states=S, actions=A, observations=O,
         transition_model=templates.TabularTransitionModel(
@@ -304,7 +304,8 @@ def test_pbvi_never_above_exact_on_a_dense_grid(horizon):
 def test_pbvi_is_a_lower_bound_for_any_belief_set(points, horizon, at):
     model = tiger()
     b = two_state_beliefs(at)
-    assert value(pbvi(model, two_state_beliefs(points), horizon), b) <= value(exact_value_iteration(model, horizon), b) + 1e-9
+    assert (value(pbvi(model, two_state_beliefs(points), horizon), b)
+            <= value(exact_value_iteration(model, horizon), b) + 1e-9)
 
 
 def test_pbvi_is_a_lower_bound_on_a_random_model():

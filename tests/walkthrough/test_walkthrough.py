@@ -61,7 +61,8 @@ def test_curves_split_into_reward_and_backup_terms():
 def test_the_last_axis_has_no_backup_and_gamma_zero_leaves_the_reward_term():
     z = curves.axis_curves(TASK, "z", DEFAULT, 1000)
     assert np.all(z.alpha_next == 0) and z.backup_share == 0 and z.argmax == z.argmax_no_backup
-    flat = curves.axis_curves(curves.with_axis_sensors(TASK, "x", TASK.main["x"], [o["x"] for o in TASK.observers], 0.0), "x")
+    gamma_zero = curves.with_axis_sensors(TASK, "x", TASK.main["x"], [o["x"] for o in TASK.observers], 0.0)
+    flat = curves.axis_curves(gamma_zero, "x")
     assert flat.argmax == flat.argmax_no_backup and flat.backup_share == 0
 
 
@@ -80,7 +81,8 @@ def test_belief_reward_value_figure_marks_the_argmax():
     fig = plots.plot_belief_reward_value(TASK, curves.axis_curves(TASK, "x", DEFAULT, 150), DEFAULT)
     top, bottom = fig.axes[:2]
     argmax = curves.axis_curves(TASK, "x", DEFAULT, 150).argmax
-    marks = [line for line in bottom.get_lines() if len(line.get_xdata()) == 2 and np.allclose(line.get_xdata(), argmax)]
+    marks = [line for line in bottom.get_lines()
+             if len(line.get_xdata()) == 2 and np.allclose(line.get_xdata(), argmax)]
     assert marks, "no vertical line at the argmax"
     assert any(f"{argmax:.2f} mm" in t.get_text() for t in bottom.texts)
     assert "mm" in bottom.get_xlabel() and "2-sigma" in top.get_title()
@@ -152,7 +154,7 @@ def test_trace_table_shows_every_call_and_replays_v_hor():
     assert blocks == [(str(h), ax, str(o)) for o in (1, 2, 3) for h, ax in ((3, "x"), (2, "y"), (1, "z"))]
     v_hor = _v_hor_lines(text)
     assert [v for _, v in v_hor[:6]] == ["-1"] * 6  # Definition 6's sum decides after the last observation
-    for (h, v), best in zip(v_hor[6:], values):
+    for (_, v), best in zip(v_hor[6:], values):
         assert float(v) == pytest.approx(max(best), rel=1e-3)
     first = text.split("\nh=2")[0]
     alpha = [float(v) for v in re.search(r"alpha\(u\)(.*)", first).group(1).split()]
