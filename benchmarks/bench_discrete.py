@@ -1,7 +1,7 @@
 """Tiger, solved three ways side by side: the package's exact value iteration and PBVI
 against pomdp-py's value iteration, for horizons 1 to 5 (time, vectors kept, value).
 
-The pomdp-py side is the peer that ``tests/test_discrete.py`` cross-checks against (its
+The pomdp-py side is the peer that ``tests/primer/test_pomdp.py`` cross-checks against (its
 docstring says how the two are aligned), imported from there so that the test and the
 benchmark compare with one and the same thing. Two pomdp-py solvers are timed:
 ``pomdp_py.ValueIteration``, which enumerates every policy tree without pruning, and the
@@ -11,10 +11,10 @@ belief-tree recursion ``value_function.value``, which gives the value at one bel
 from __future__ import annotations
 
 import numpy as np
-from tests.test_discrete import pomdp_py_tiger
 
 from apbi_lite.primer.pomdp import exact_value_iteration, pbvi, policy_tree_count, tiger, two_state_beliefs, value
 from benchmarks.timing import best_of
+from tests.primer.test_pomdp import pomdp_py_tiger
 
 #: pomdp_py.ValueIteration keeps every policy tree; past this horizon it would need
 #: 3**15 = 14 348 907 trees (hours and gigabytes), so it is not run there.
@@ -52,4 +52,4 @@ def main() -> None:
               f" {vi_cells} | {1e3 * t_tree:11.1f} {tree_value:9.4f}")
     print("PBVI-101: PBVI at 101 evenly spaced beliefs. belief tree: pomdp-py's value_function"
           " recursion at b = (0.5, 0.5) only.\npomdp-py VI's V differs from h = 3 on because it"
-          " discounts reward t by gamma**(1+...+t) (see tests/test_discrete.py).")
+          " discounts reward t by gamma**(1+...+t) (see tests/primer/test_pomdp.py).")

@@ -123,7 +123,7 @@ def evaluations_needed(task: Task, seeds: int | Iterable[int] = 1000, reading: R
 
 #: :func:`evaluations_needed` on each of :data:`TASKS` for seeds 0..999, as recorded from
 #: ``python -m benchmarks adaptive``. Recomputing takes about 35 s, too long for notebook
-#: 06, which prints this record; ``tests/test_adaptive.py`` recomputes it and fails if the
+#: 06, which prints this record; ``tests/adaptive/test_adaptive.py`` recomputes it and fails if the
 #: package no longer gives these numbers.
 RECORDED_EVALUATIONS: dict[str, dict[str, int | None]] = {
     "paper": {"uniform, paper": 400, "uniform, limit": 306, "belief": 20, "refine": 300, "cem": 50},
