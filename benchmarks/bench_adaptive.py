@@ -14,9 +14,11 @@ paper runs it (the default reading's sampled objective), for reference.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
+from functools import partial
 
 from apbi_lite import adaptive as A
-from apbi_lite import share_within, solve
+from apbi_lite import paper_task, share_within, solve
 from apbi_lite.exact import closed_form
 from benchmarks.timing import best_of
 
@@ -57,17 +59,18 @@ def main() -> None:
         print(f"  {s:<7} {'; '.join(fails) or 'nowhere on these tasks'}")
         print(f"          assumes: {A.SCHEME_INFO[s].assumes}")
 
-    task = A.paper_task()
+    task = paper_task()
     print("\nWall time per solve, Table 1 (best of 20, one seed):")
-    rows = [("uniform, 30 samples (core solve)", lambda: solve(task, n_samples=30, seed=0)),
-            ("uniform, 300 samples (core solve)", lambda: solve(task, n_samples=300, seed=0)),
-            ("closed form (core solve)", lambda: solve(task, method="closed-form"))]
-    rows += [(f"{s}, budget 30 (solve_adaptive)", lambda s=s: A.solve_adaptive(task, s, 30, 0)) for s in A.SCHEMES]
+    rows: list[tuple[str, Callable[[], object]]] = [
+        ("uniform, 30 samples (core solve)", partial(solve, task, n_samples=30, seed=0)),
+        ("uniform, 300 samples (core solve)", partial(solve, task, n_samples=300, seed=0)),
+        ("closed form (core solve)", partial(solve, task, method="closed-form"))]
+    rows += [(f"{s}, budget 30 (solve_adaptive)", partial(A.solve_adaptive, task, s, 30, 0)) for s in A.SCHEMES]
     for label, fn in rows:
         print(f"  {label:<36} {best_of(fn, 20) * 1e3:7.2f} ms")
     print(f"Vectorised over {SEEDS} seeds x 3 axes, budget 30 (best of 3):")
     for s in A.SCHEMES:
-        print(f"  {s:<36} {best_of(lambda s=s: A.run(task, s, 30, SEEDS), 3) * 1e3:7.1f} ms")
+        print(f"  {s:<36} {best_of(partial(A.run, task, s, 30, SEEDS), 3) * 1e3:7.1f} ms")
     print(f"\n(benchmark ran in {time.perf_counter() - started:.0f} s)")
 
 
