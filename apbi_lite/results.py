@@ -11,11 +11,13 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from scipy.special import ndtri
 
 from .paper import TABLE2
 from .readings import Reading
@@ -35,6 +37,21 @@ def share_within(errors: np.ndarray, mm: float, per_axis: bool = False) -> Any:
     close = np.abs(np.asarray(errors, dtype=float)) <= mm + WITHIN_TOLERANCE
     share = np.mean(close if per_axis else np.all(close, axis=-1), axis=0)
     return float(share) if np.ndim(share) == 0 else share
+
+
+def wilson_interval(successes: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
+    """The Wilson score interval for a share of ``successes`` out of ``n`` (as fractions):
+    unlike p +- z sqrt(p (1 - p) / n) it stays inside [0, 1] and keeps its coverage near
+    0 and 1, where the shares of seeds within 1 mm often are (Wilson, 1927)."""
+    if n < 1:
+        raise ValueError(f"a share needs at least one trial, got n = {n}")
+    if not 0 <= successes <= n:
+        raise ValueError(f"successes must be between 0 and n = {n}, got {successes}")
+    z = float(ndtri(0.5 + confidence / 2))
+    p, z2 = successes / n, z * z / n
+    centre = (p + z2 / 2) / (1 + z2)
+    half = z / (1 + z2) * math.sqrt(p * (1 - p) / n + z2 / (4 * n))
+    return max(0.0, centre - half), min(1.0, centre + half)
 
 
 @dataclass(frozen=True)
@@ -107,6 +124,11 @@ class CountStats:
     def within(self, mm: float) -> float:
         """The share of seeds whose pick is within ``mm`` of the optimum on every axis."""
         return float(share_within(self.errors, mm))
+
+    def within_interval(self, mm: float, confidence: float = 0.95) -> tuple[float, float]:
+        """The Wilson interval of :meth:`within` over the row's seeds."""
+        seeds = len(self.errors)
+        return wilson_interval(round(self.within(mm) * seeds), seeds, confidence)
 
     def to_dict(self, axes: Sequence[str]) -> dict[str, Any]:
         count = {"samples": self.samples} if self.samples is not None else {"budget": self.budget}
