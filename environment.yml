@@ -16,6 +16,7 @@ dependencies:
   - nbconvert>=7.10
   - nbclient>=0.9
   - nbformat>=5.9
+  - jupyter-cache>=1.0
   - sympy>=1.12
   - pytorch>=2.1
   - pytest>=7.4
