@@ -52,7 +52,7 @@ class Chapter:
         return self.path.with_suffix(".html").name
 
     @classmethod
-    def of(cls, path: Path, nb: nbformat.NotebookNode) -> "Chapter":
+    def of(cls, path: Path, nb: nbformat.NotebookNode) -> Chapter:
         """Title and summary from the first cell: ``# NN · Title`` and an ``*italic*`` line."""
         first = next((c.source for c in nb.cells if c.cell_type == "markdown"), "")
         title = next((line[2:].strip() for line in first.splitlines() if line.startswith("# ")), path.stem)
