@@ -2,7 +2,8 @@
 
 ``python -m apbi_lite.book execute notebooks``  re-execute in place (``make notebooks``)
 ``python -m apbi_lite.book student notebooks build/student``  copies without solutions
-``python -m apbi_lite.book build notebooks build/book``  the static HTML book
+``python -m apbi_lite.book build notebooks build/book``  the static HTML book (``make book``;
+executed notebooks are cached in build/.jupyter-cache, see book_cache)
 
 Committed notebooks keep their outputs (what a reader sees on a code host, what nbval
 compares) but no widget state: that is saved only into the book's pages.
@@ -19,9 +20,12 @@ import sys
 import tempfile
 import time
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 import nbformat
+
+from apbi_lite.book_cache import NotebookFailed, executed_notebooks, open_store
 
 #: The Jupyter kernel the notebooks run in (make installs it into .venv).
 KERNEL = "python3"
@@ -71,16 +75,27 @@ def notebook_paths(folder: str | Path) -> list[Path]:
 def execute(nb: nbformat.NotebookNode, cwd: Path, store_widget_state: bool = False,
             env: dict[str, str] | None = None) -> nbformat.NotebookNode:
     """Run every cell in a fresh kernel (its environment ours, updated with ``env``); a
-    failing cell raises (and fails the build)."""
+    failing cell raises NotebookFailed, naming the cell and its error in one line."""
     from nbclient import NotebookClient
+    from nbclient.exceptions import CellExecutionError, CellTimeoutError, DeadKernelError
+
+    running = 0  # the index of the cell being run, for the message if it fails
+
+    def on_cell_start(cell_index: int, **_: object) -> None:
+        nonlocal running
+        running = cell_index
 
     # nbclient always records widget state: its Output-widget mimic writes what an Output
     # widget captures (an explorer's figure) into that state and raises KeyError when it is
     # off. The state is dropped below when it is not wanted.
     client = NotebookClient(nb, timeout=TIMEOUT_S, kernel_name=KERNEL, resources={"metadata": {"path": str(cwd)}},
-                            store_widget_state=True, record_timing=False,
+                            store_widget_state=True, record_timing=False, on_cell_start=on_cell_start,
                             extra_arguments=["--IPKernelApp.log_level=ERROR"])  # no start-up chatter
-    client.execute(env={**os.environ, **(env or {})})
+    try:
+        client.execute(env={**os.environ, **(env or {})})
+    except (CellExecutionError, CellTimeoutError, DeadKernelError) as error:
+        what = ": ".join(filter(None, (error.ename, error.evalue))) if isinstance(error, CellExecutionError) else str(error)
+        raise NotebookFailed(f"cell {running + 1}: {what.strip().splitlines()[0]}") from error
     if not store_widget_state:
         nb.metadata.pop("widgets", None)
     return nb
@@ -163,11 +178,15 @@ sampling, and the arm pouring water.</p>
 
 
 def build_book(folder: Path, out: Path, js_modules: Path = JS_MODULES) -> None:
-    """Execute every notebook (widget state kept) and write the book to ``out``.
+    """Execute the notebooks (widget state kept) and write the book to ``out``.
 
-    The book is assembled in a temporary folder beside ``out`` and moved into place only
-    when every notebook ran: a failing notebook fails the build and leaves no book.
+    Executed notebooks are cached in ``.jupyter-cache`` beside ``out`` (see book_cache): a
+    notebook runs again only when its code or the package's source changed, the stale ones
+    in parallel. The book is assembled in a temporary folder beside ``out`` and moved into
+    place only when every notebook ran: a failing notebook raises NotebookFailed, is not
+    cached, and leaves ``out`` as it was (no book, or the previous one whole).
     """
+    start = time.perf_counter()
     paths = notebook_paths(folder)
     out.parent.mkdir(parents=True, exist_ok=True)
     work = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}."))
@@ -175,15 +194,13 @@ def build_book(folder: Path, out: Path, js_modules: Path = JS_MODULES) -> None:
         copy_assets(work / "static", js_modules)
         notebooks = [nbformat.read(p, as_version=4) for p in paths]
         chapters = [Chapter.of(p, nb) for p, nb in zip(paths, notebooks)]
+        notebooks = executed_notebooks(paths, notebooks, partial(execute, store_widget_state=True),
+                                       open_store(out.parent / ".jupyter-cache"))
         export = exporter()
         for i, (chapter, nb) in enumerate(zip(chapters, notebooks)):
-            start = time.perf_counter()
-            print(f"[{i + 1}/{len(paths)}] {chapter.path.name} ...", end=" ", flush=True)
-            nb = execute(nb, chapter.path.parent, store_widget_state=True)
             nav = {"prev": chapters[i - 1] if i > 0 else None, "next": chapters[i + 1] if i + 1 < len(chapters) else None}
             body, _ = export.from_notebook_node(nb, resources={"book_nav": nav, "metadata": {"name": chapter.title}})
             (work / chapter.href).write_text(body, encoding="utf-8")
-            print(f"{time.perf_counter() - start:.1f} s", flush=True)
         (work / "index.html").write_text(index_page(chapters), encoding="utf-8")
         if out.exists():
             shutil.rmtree(out)
@@ -191,7 +208,7 @@ def build_book(folder: Path, out: Path, js_modules: Path = JS_MODULES) -> None:
     except BaseException:
         shutil.rmtree(work, ignore_errors=True)
         raise
-    print(f"book written to {out / 'index.html'}")
+    print(f"book written to {out / 'index.html'} in {time.perf_counter() - start:.1f} s")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -202,17 +219,21 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("student", help="write copies without the solutions")
     p.add_argument("folder")
     p.add_argument("out")
-    p = sub.add_parser("build", help="execute every notebook and write the static HTML book")
+    p = sub.add_parser("build", help="execute the changed notebooks and write the static HTML book")
     p.add_argument("folder")
     p.add_argument("out")
     args = parser.parse_args(argv)
-    if args.command == "execute":
-        paths = [q for p in map(Path, args.paths) for q in (notebook_paths(p) if p.is_dir() else [p])]
-        execute_in_place(paths)
-    elif args.command == "student":
-        write_student_copies(notebook_paths(args.folder), Path(args.out))
-    else:
-        build_book(Path(args.folder), Path(args.out))
+    try:
+        if args.command == "execute":
+            paths = [q for p in map(Path, args.paths) for q in (notebook_paths(p) if p.is_dir() else [p])]
+            execute_in_place(paths)
+        elif args.command == "student":
+            write_student_copies(notebook_paths(args.folder), Path(args.out))
+        else:
+            build_book(Path(args.folder), Path(args.out))
+    except NotebookFailed as error:  # an expected failure: one line, no traceback
+        print(f"book: {error}", file=sys.stderr)
+        return 1
     return 0
 
 

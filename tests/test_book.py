@@ -18,6 +18,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.fixture(scope="session")
 def built_book(tmp_path_factory):
+    """The book built from the notebooks as they are: its cache, beside it in a fresh
+    temporary folder, starts empty, so every notebook executes."""
     out = tmp_path_factory.mktemp("book") / "book"
     book.build_book(ROOT / "notebooks", out)
     return out
@@ -92,7 +94,7 @@ def test_a_failing_notebook_fails_the_build_and_leaves_no_book(tmp_path):
     nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell("# 01 · Broken\n*fails*"),
                                          nbformat.v4.new_code_cell("raise ValueError('deliberate')")])
     nbformat.write(nb, folder / "01_broken.ipynb")
-    with pytest.raises(Exception, match="deliberate"):
+    with pytest.raises(book.NotebookFailed, match="deliberate"):
         book.build_book(folder, tmp_path / "out")
     assert not (tmp_path / "out").exists()
-    assert [p.name for p in tmp_path.iterdir()] == ["nb"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".jupyter-cache", "nb"]  # no partial book

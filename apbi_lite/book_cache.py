@@ -1,0 +1,120 @@
+"""The book's executed notebooks, kept between builds; the stale ones run in parallel.
+
+The store is jupyter-cache's (Jupyter Book's): it matches a notebook by a hash of its code
+cells (sources and metadata) and kernelspec, and keeps the executed notebook, outputs and
+metadata (widget state included). Markdown is not part of that hash: editing prose
+re-renders a page without re-executing it. Every notebook imports the package, so each hash
+of the package's source has its own store, ``<root>/<source key>/``; opening it removes
+the others, which can no longer match.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import time
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from pathlib import Path
+
+import nbformat
+from jupyter_cache import get_cache  # type: ignore[import-untyped]
+from jupyter_cache.base import CacheBundleIn  # type: ignore[import-untyped]
+from jupyter_cache.cache.main import JupyterCacheBase  # type: ignore[import-untyped]
+
+#: The package whose source keys the store: the notebooks run it.
+PACKAGE = Path(__file__).parent
+#: The notebook metadata a cached notebook brings back (jupyter-cache's default, named here
+#: because the pages need each: the kernel, the language for highlighting, the widget state).
+CACHED_METADATA = ("kernelspec", "language_info", "widgets")
+
+Execute = Callable[[nbformat.NotebookNode, Path], nbformat.NotebookNode]
+
+
+class NotebookFailed(Exception):
+    """A notebook did not run to its end (a cell raised or timed out, or the kernel died)."""
+
+
+def source_key(package: Path) -> str:
+    """A hash of every file under ``package`` (relative paths and contents, ``__pycache__`` left out)."""
+    digest = hashlib.sha256()
+    files = sorted(p.relative_to(package) for p in package.rglob("*") if p.is_file())
+    for rel in (f for f in files if "__pycache__" not in f.parts):
+        digest.update(rel.as_posix().encode() + b"\0" + hashlib.sha256((package / rel).read_bytes()).digest())
+    return digest.hexdigest()[:16]
+
+
+def open_store(root: Path) -> JupyterCacheBase:
+    """The store for the package's current source, ``root/<source key>``; other keys' stores are removed.
+
+    A folder per key, rather than the key mixed into jupyter-cache's notebook hash, keeps to
+    jupyter-cache's API and lets no stale notebook outlive a change to the package.
+    """
+    key = source_key(PACKAGE)
+    for stale in root.iterdir() if root.is_dir() else ():
+        if stale.name == key:
+            continue
+        if stale.is_dir():
+            shutil.rmtree(stale)
+        else:
+            stale.unlink()
+    return get_cache(root / key)
+
+
+def _timed(execute: Execute, nb: nbformat.NotebookNode, cwd: Path) -> tuple[nbformat.NotebookNode, float]:
+    start = time.perf_counter()
+    return execute(nb, cwd), time.perf_counter() - start
+
+
+def executed_notebooks(paths: list[Path], notebooks: list[nbformat.NotebookNode], execute: Execute,
+                       store: JupyterCacheBase) -> list[nbformat.NotebookNode]:
+    """Each notebook executed: from ``store`` if it matches, else run by ``execute`` and stored.
+
+    The stale notebooks run at once, each in its own kernel, on one thread per core (the
+    threads only wait on their kernels). A failure does not stop the others: they finish and
+    are stored, so the next build re-runs only what failed; then NotebookFailed names each
+    failed notebook and its error. Prints one line per notebook and a summary.
+    """
+    label = [f"[{i + 1}/{len(paths)}] {p.name}" for i, p in enumerate(paths)]
+    done: dict[int, nbformat.NotebookNode] = {}
+    for i, nb in enumerate(notebooks):
+        try:
+            _, done[i] = store.merge_match_into_notebook(nb, nb_meta=CACHED_METADATA)
+        except KeyError:
+            continue
+        print(f"{label[i]}  cached", flush=True)
+    stale = [i for i in range(len(paths)) if i not in done]
+    if not stale:
+        print(f"{len(paths)} notebooks, all cached", flush=True)
+        return [done[i] for i in range(len(paths))]
+    jobs = min(os.cpu_count() or 1, len(stale))
+    print(f"executing {len(stale)} of {len(paths)} notebooks, {jobs} at a time ...", flush=True)
+    failures: list[str] = []
+    start, busy = time.perf_counter(), 0.0
+    pool = ThreadPoolExecutor(jobs)
+    try:
+        running = {pool.submit(_timed, execute, notebooks[i], paths[i].parent): i for i in stale}
+        for future in as_completed(running):
+            i = running[future]
+            try:
+                nb, seconds = future.result()
+            except NotebookFailed as error:
+                failures.append(f"{paths[i].name}: {error}")
+                print(f"{label[i]}  FAILED: {error}", flush=True)
+                continue
+            # Not jupyter-cache's validity check: it rejects an empty code cell (nbclient skips it, so it keeps
+            # no execution count); what is stored here has just run to its end.
+            store.cache_notebook_bundle(CacheBundleIn(nb, str(paths[i])), check_validity=False, overwrite=True)
+            # The page is made from the stored copy (its JSON keys sorted), as a warm build's will be.
+            _, done[i] = store.merge_match_into_notebook(nb, nb_meta=CACHED_METADATA)
+            busy += seconds
+            print(f"{label[i]}  executed in {seconds:.1f} s", flush=True)
+    finally:  # after Ctrl-C or an unexpected error, start no other notebook (the running ones end first)
+        pool.shutdown(cancel_futures=True)
+    print(f"{len(paths)} notebooks: {len(stale) - len(failures)} executed ({busy:.1f} s of run time in "
+          f"{time.perf_counter() - start:.1f} s), {len(paths) - len(stale)} cached, {len(failures)} failed", flush=True)
+    if failures:
+        raise NotebookFailed(failures[0] if len(failures) == 1 else f"{len(failures)} notebooks failed: "
+                             + "; ".join(failures))
+    return [done[i] for i in range(len(paths))]
