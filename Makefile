@@ -13,13 +13,14 @@ BOOK_JS := book-assets/node_modules/.package-lock.json
 .PHONY: help venv test study book notebooks student lab bench clean
 
 help:
-	@echo "make book       execute every notebook and build the static HTML book (build/book/)"
+	@echo "make book       build the static HTML book (build/book/), re-executing only changed notebooks"
 	@echo "make test       unit tests, notebooks under nbval, and the browser checks"
 	@echo "make study      print the Table 2 study and write build/convergence.png"
 	@echo "make notebooks  re-execute the notebooks in place (refresh committed outputs)"
 	@echo "make student    write build/student/: the notebooks without their solutions"
 	@echo "make lab        open JupyterLab on notebooks/"
 	@echo "make bench      run the benchmarks (side-by-side figures, no assertions)"
+	@echo "make clean      remove build/ (the book and its notebook cache) and book-assets/node_modules"
 
 venv: $(STAMP)
 
