@@ -11,11 +11,12 @@ the others, which can no longer match.
 from __future__ import annotations
 
 import hashlib
+import multiprocessing
 import os
 import shutil
 import time
-from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor, as_completed
+from collections.abc import Callable, Iterator
+from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import nbformat
@@ -30,6 +31,7 @@ PACKAGE = Path(__file__).parent
 CACHED_METADATA = ("kernelspec", "language_info", "widgets")
 
 Execute = Callable[[nbformat.NotebookNode, Path], nbformat.NotebookNode]
+Executed = tuple[nbformat.NotebookNode, float]  # the notebook run, and how long it took (s)
 
 
 class NotebookFailed(Exception):
@@ -62,19 +64,43 @@ def open_store(root: Path) -> JupyterCacheBase:
     return get_cache(root / key)
 
 
-def _timed(execute: Execute, nb: nbformat.NotebookNode, cwd: Path) -> tuple[nbformat.NotebookNode, float]:
+def _timed(execute: Execute, nb: nbformat.NotebookNode, cwd: Path) -> Executed:
     start = time.perf_counter()
     return execute(nb, cwd), time.perf_counter() - start
+
+
+def _in_parallel(execute: Execute, jobs: int, work: list[tuple[int, nbformat.NotebookNode, Path]]
+                 ) -> Iterator[tuple[int, Future[Executed]]]:
+    """Each ``(index, finished future)`` of ``work`` (index, notebook, cwd), run in ``jobs`` processes.
+
+    Processes, not threads: nbclient clients in threads sometimes missed a cell's reply until
+    the 300 s timeout. A fork server (safe in a process with threads, a test's browser say)
+    forks each worker with the heavy modules imported, about 2 s a worker otherwise; not
+    apbi_lite.book, which a worker under ``python -m apbi_lite.book`` imports as its __main__.
+    Only ``jobs`` notebooks are handed out at a time: after Ctrl-C (nbclient then stops the
+    running kernels), no other starts.
+    """
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(["apbi_lite.book_cache", "nbclient"])
+    queue = list(work)
+    running: dict[Future[Executed], int] = {}
+    with ProcessPoolExecutor(jobs, mp_context=context) as pool:
+        while queue or running:
+            while queue and len(running) < jobs:
+                i, nb, cwd = queue.pop(0)
+                running[pool.submit(_timed, execute, nb, cwd)] = i
+            future = next(as_completed(running))
+            yield running.pop(future), future
 
 
 def executed_notebooks(paths: list[Path], notebooks: list[nbformat.NotebookNode], execute: Execute,
                        store: JupyterCacheBase) -> list[nbformat.NotebookNode]:
     """Each notebook executed: from ``store`` if it matches, else run by ``execute`` and stored.
 
-    The stale notebooks run at once, each in its own kernel, on one thread per core (the
-    threads only wait on their kernels). A failure does not stop the others: they finish and
-    are stored, so the next build re-runs only what failed; then NotebookFailed names each
-    failed notebook and its error. Prints one line per notebook and a summary.
+    The stale notebooks run at once, each in its own kernel, from one worker process per core
+    (``execute`` must pickle). A failure does not stop the others: they finish and are stored,
+    so the next build re-runs only what failed; then NotebookFailed names each failed notebook
+    and its error. Prints one line per notebook and a summary.
     """
     label = [f"[{i + 1}/{len(paths)}] {p.name}" for i, p in enumerate(paths)]
     done: dict[int, nbformat.NotebookNode] = {}
@@ -92,26 +118,20 @@ def executed_notebooks(paths: list[Path], notebooks: list[nbformat.NotebookNode]
     print(f"executing {len(stale)} of {len(paths)} notebooks, {jobs} at a time ...", flush=True)
     failures: list[str] = []
     start, busy = time.perf_counter(), 0.0
-    pool = ThreadPoolExecutor(jobs)
-    try:
-        running = {pool.submit(_timed, execute, notebooks[i], paths[i].parent): i for i in stale}
-        for future in as_completed(running):
-            i = running[future]
-            try:
-                nb, seconds = future.result()
-            except NotebookFailed as error:
-                failures.append(f"{paths[i].name}: {error}")
-                print(f"{label[i]}  FAILED: {error}", flush=True)
-                continue
-            # Not jupyter-cache's validity check: it rejects an empty code cell (nbclient skips it, so it keeps
-            # no execution count); what is stored here has just run to its end.
-            store.cache_notebook_bundle(CacheBundleIn(nb, str(paths[i])), check_validity=False, overwrite=True)
-            # The page is made from the stored copy (its JSON keys sorted), as a warm build's will be.
-            _, done[i] = store.merge_match_into_notebook(nb, nb_meta=CACHED_METADATA)
-            busy += seconds
-            print(f"{label[i]}  executed in {seconds:.1f} s", flush=True)
-    finally:  # after Ctrl-C or an unexpected error, start no other notebook (the running ones end first)
-        pool.shutdown(cancel_futures=True)
+    for i, future in _in_parallel(execute, jobs, [(i, notebooks[i], paths[i].parent) for i in stale]):
+        try:
+            nb, seconds = future.result()
+        except NotebookFailed as error:
+            failures.append(f"{paths[i].name}: {error}")
+            print(f"{label[i]}  FAILED: {error}", flush=True)
+            continue
+        # Not jupyter-cache's validity check: it rejects an empty code cell (nbclient skips it, so it keeps
+        # no execution count); what is stored here has just run to its end.
+        store.cache_notebook_bundle(CacheBundleIn(nb, str(paths[i])), check_validity=False, overwrite=True)
+        # The page is made from the stored copy (its JSON keys sorted), as a warm build's will be.
+        _, done[i] = store.merge_match_into_notebook(nb, nb_meta=CACHED_METADATA)
+        busy += seconds
+        print(f"{label[i]}  executed in {seconds:.1f} s", flush=True)
     print(f"{len(paths)} notebooks: {len(stale) - len(failures)} executed ({busy:.1f} s of run time in "
           f"{time.perf_counter() - start:.1f} s), {len(paths) - len(stale)} cached, {len(failures)} failed", flush=True)
     if failures:
