@@ -179,7 +179,7 @@ def test_widget_state_survives_the_cache(tmp_path, js_modules):
 def test_stale_notebooks_run_at_the_same_time(tmp_path, js_modules):
     folder, times = tmp_path / "nb", tmp_path / "times.txt"
     for name in ("01_one", "02_two"):
-        write(folder, name, f"import time\nstart = time.time(); time.sleep(2)\n"
+        write(folder, name, f"import time\nstart = time.time(); time.sleep(3)\n"
                             f"open({str(times)!r}, 'a').write(f'{{start}} {{time.time()}}\\n')")
     book.build_book(folder, tmp_path / "build" / "book", js_modules)
     (start1, end1), (start2, end2) = [map(float, line.split()) for line in times.read_text().splitlines()]
