@@ -60,7 +60,8 @@ class Chapter:
         """Title and summary from the first cell: ``# NN · Title`` and an ``*italic*`` line."""
         first = next((c.source for c in nb.cells if c.cell_type == "markdown"), "")
         title = next((line[2:].strip() for line in first.splitlines() if line.startswith("# ")), path.stem)
-        summary = next((m.group(1) for line in first.splitlines() if (m := re.fullmatch(r"\*([^*].*)\*", line.strip()))), "")
+        italic = (re.fullmatch(r"\*([^*].*)\*", line.strip()) for line in first.splitlines())
+        summary = next((m.group(1) for m in italic if m), "")
         return cls(path, title, summary)
 
 
@@ -94,7 +95,10 @@ def execute(nb: nbformat.NotebookNode, cwd: Path, store_widget_state: bool = Fal
     try:
         client.execute(env={**os.environ, **(env or {})})
     except (CellExecutionError, CellTimeoutError, DeadKernelError) as error:
-        what = ": ".join(filter(None, (error.ename, error.evalue))) if isinstance(error, CellExecutionError) else str(error)
+        if isinstance(error, CellExecutionError):
+            what = ": ".join(filter(None, (error.ename, error.evalue)))
+        else:
+            what = str(error)
         raise NotebookFailed(f"cell {running + 1}: {what.strip().splitlines()[0]}") from error
     if not store_widget_state:
         nb.metadata.pop("widgets", None)
@@ -198,7 +202,8 @@ def build_book(folder: Path, out: Path, js_modules: Path = JS_MODULES) -> None:
                                        open_store(out.parent / ".jupyter-cache"))
         export = exporter()
         for i, (chapter, nb) in enumerate(zip(chapters, notebooks)):
-            nav = {"prev": chapters[i - 1] if i > 0 else None, "next": chapters[i + 1] if i + 1 < len(chapters) else None}
+            nav = {"prev": chapters[i - 1] if i > 0 else None,
+                   "next": chapters[i + 1] if i + 1 < len(chapters) else None}
             body, _ = export.from_notebook_node(nb, resources={"book_nav": nav, "metadata": {"name": chapter.title}})
             (work / chapter.href).write_text(body, encoding="utf-8")
         (work / "index.html").write_text(index_page(chapters), encoding="utf-8")
