@@ -8,6 +8,11 @@ Z_{a,o} (Definitions 4-6), and T = 1 (section 4.2):
     alpha_a(u)   = R_a(u) + gamma alpha'_{a,o}                                     (Algorithm 3)
     V_{a,o}(u)   = b_{a,o}(u) alpha_a(u)                                           (Algorithm 2)
 
+(a + 1 is "the next axis" throughout: the horizon h - 1 that Algorithm 4 reads). The
+reading's ``next_value="shared"`` replaces Z_{a+1,o} by the observers' mixture, one
+alpha'_a for all; ``reward_term="per-sample"`` multiplies R_a(u) by n_a (Definition 6's
+inner sum); ``horizon_reset="no"`` keeps the first observer only (Algorithm 1 as printed).
+
 and the axis's pick is the sample that maximises V over observers combined by the
 reading (a sum, Definition 6; or a max, Algorithms 1-2). The last axis has no next
 horizon: its backup is 0 (Algorithm 1 counts h down to 1, and the backup reads h-1).
@@ -24,6 +29,7 @@ import numpy as np
 
 from . import gaussian
 from .readings import DEFAULT, Reading
+from .sampling import sample_bounds
 from .task import Task
 
 
@@ -38,7 +44,11 @@ class SensorGaussians:
 
     @classmethod
     def of(cls, task: Task, reading: Reading = DEFAULT) -> SensorGaussians:
+        """The Gaussians under ``reading``; with ``horizon_reset="no"`` only the first
+        observer's (Algorithm 1 as printed runs no other)."""
         main, obs = task.main_array(), task.observer_array()
+        if reading.horizon_reset == "no":
+            obs = obs[:1]
         mm, ms = gaussian.from_interval(main[:, 0], main[:, 1], reading.sigma_divisor)
         om, os_ = gaussian.from_interval(obs[..., 0], obs[..., 1], reading.sigma_divisor)
         return cls(mm, ms, om, os_)
@@ -53,13 +63,25 @@ class SensorGaussians:
         return gaussian.pdf(u, self.obs_mean[:, a, None], self.obs_sd[:, a, None])
 
 
-def backup(terms: np.ndarray, reading: Reading = DEFAULT) -> np.ndarray:
-    """Algorithm 4's reduction of R T Z over the next horizon's samples (the array's last dimension)."""
+def backup(terms: np.ndarray, reading: Reading = DEFAULT, width: float = 1.0) -> np.ndarray:
+    """Algorithm 4's reduction of R T Z over the next horizon's samples (the array's last
+    dimension); ``width`` (mm) is the next axis's sampling interval, whose n-th part is
+    the riemann backup's sample spacing."""
     if reading.backup == "sum":
         return terms.sum(axis=-1)
     if reading.backup == "mean":
         return terms.mean(axis=-1)
+    if reading.backup == "riemann":
+        return terms.sum(axis=-1) * (width / terms.shape[-1])
     return terms.max(axis=-1)
+
+
+def next_axis_terms(reward: np.ndarray, beliefs: np.ndarray, reading: Reading = DEFAULT) -> np.ndarray:
+    """R T Z on the next axis's samples, T = 1: per observer (..., observers, n), or, under
+    ``next_value="shared"``, with Z the observers' mixture (..., 1, n)."""
+    if reading.next_value == "shared":
+        return reward * beliefs.mean(axis=-2, keepdims=True)
+    return reward * beliefs
 
 
 def observer_values(task: Task, samples: Sequence[np.ndarray], reading: Reading = DEFAULT,
@@ -70,14 +92,18 @@ def observer_values(task: Task, samples: Sequence[np.ndarray], reading: Reading 
     broadcast through).
     """
     g = sensors or SensorGaussians.of(task, reading)
+    widths = np.diff(sample_bounds(task, reading), axis=1)[:, 0]
     rewards = [g.reward(a, u)[..., None, :] for a, u in enumerate(samples)]  # each axis's once:
     beliefs = [g.belief(a, u) for a, u in enumerate(samples)]  # it serves its own V and the backup
     out = []
     for a, (r, b) in enumerate(zip(rewards, beliefs)):
         if a + 1 < len(samples):
-            alpha_next = backup(rewards[a + 1] * beliefs[a + 1], reading)
+            terms = next_axis_terms(rewards[a + 1], beliefs[a + 1], reading)
+            alpha_next = np.broadcast_to(backup(terms, reading, widths[a + 1]), b.shape[:-1])
         else:
             alpha_next = np.zeros(b.shape[:-1])
+        if reading.reward_term == "per-sample":
+            r = r.shape[-1] * r
         out.append(b * (r + task.gamma * alpha_next[..., None]))
     return out
 

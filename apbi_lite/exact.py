@@ -33,7 +33,7 @@ from .algorithm import Picks, SensorGaussians, apbi
 from .errors import InputError
 from .readings import DEFAULT, Reading
 from .sampling import sample_bounds
-from .task import Task
+from .task import Task, task_from_dict
 
 
 def grid_samples(task: Task, step: float = 1.0, reading: Reading = DEFAULT) -> list[np.ndarray]:
@@ -93,19 +93,52 @@ def next_axis_backup(g: SensorGaussians, a: int, bounds: np.ndarray, reading: Re
                      density: float | None) -> np.ndarray:
     """The continuous counterpart of Algorithm 4 for axis a, per observer: (observers,).
 
-    Returns the backup alpha'_{a,o}; with the summed backup and ``density=None`` it
-    returns the backup per unit density (the coefficient c_o that multiplies rho).
+    Returns the backup alpha'_{a,o} that samples of density ``density`` (per mm) on the
+    next axis tend to; with the summed backup and ``density=None`` it returns the backup
+    per unit density (the coefficient c_o that multiplies rho). Under
+    ``next_value="shared"`` every observer gets the same value, that of the observers'
+    mixture as Z.
     """
+    observers = len(g.obs_mean)
     if a + 1 >= len(bounds):
-        return np.zeros(len(g.obs_mean))
+        return np.zeros(observers)
     lo, hi = bounds[a + 1]
     scale, m, s = gaussian.product(g.main_mean[a + 1], g.main_sd[a + 1], g.obs_mean[:, a + 1], g.obs_sd[:, a + 1])
-    if reading.backup == "max":
+    if reading.next_value == "shared":
+        mixture = Mixture(scale / observers, m, s, lo, hi)  # R times the observers' mixture
+        if reading.backup == "max":
+            return np.full(observers, float(mixture(mixture.mode())))
+        integral = np.full(observers, float(np.sum(scale * gaussian.mass(m, s, lo, hi))) / observers)
+    elif reading.backup == "max":
         return scale * gaussian.pdf(np.clip(m, lo, hi), m, s)
-    integral = scale * gaussian.mass(m, s, lo, hi)
+    else:
+        integral = scale * gaussian.mass(m, s, lo, hi)
     if reading.backup == "mean":
         return integral / (hi - lo)
+    if reading.backup == "riemann":
+        return integral
     return integral if density is None else density * integral
+
+
+def _term_weights(reward: np.ndarray, backup_: np.ndarray, reading: Reading, n_axis: float | None,
+                  width_next: float) -> tuple[np.ndarray, np.ndarray]:
+    """The weights of the reward term b R and the backup term b alpha' of one axis.
+
+    At a finite density the reward counts once, or n_axis times (``reward_term=
+    "per-sample"``). In the limit (``n_axis=None``: n samples per axis, n -> infinity)
+    each term grows like a power of n (the per-sample reward and the summed backup like
+    n, the others not at all); only the fastest-growing terms keep a weight, taken per n
+    (the summed backup then counts 1 / width_next per sample: its density's share of n).
+    """
+    per_sample = reading.reward_term == "per-sample"
+    if n_axis is not None:
+        return reward * (n_axis if per_sample else 1.0), backup_
+    summed = reading.backup == "sum"
+    backup_per_n = backup_ / width_next if summed else backup_
+    grows = {"reward": 1 if per_sample else 0, "backup": (1 if summed else 0) if np.any(backup_ > 0) else -1}
+    top = max(grows.values())
+    return (reward if grows["reward"] == top else np.zeros_like(reward),
+            backup_per_n if grows["backup"] == top else np.zeros_like(backup_))
 
 
 def axis_objectives(task: Task, reading: Reading = DEFAULT,
@@ -114,10 +147,11 @@ def axis_objectives(task: Task, reading: Reading = DEFAULT,
     observer for the max reading (the axis's pick maximises the best of them).
 
     ``density`` is samples per mm on each axis (one number, or one per axis); ``None``
-    is the limit of dense samples.
+    is the limit of dense samples (the same n on every axis, n -> infinity).
     """
     g = SensorGaussians.of(task, reading)
     bounds = sample_bounds(task, reading)
+    widths = bounds[:, 1] - bounds[:, 0]
     n_axes = len(task.axes)
     densities = [None] * n_axes if density is None else list(np.broadcast_to(np.asarray(density, float), (n_axes,)))
     out = []
@@ -125,9 +159,9 @@ def axis_objectives(task: Task, reading: Reading = DEFAULT,
         rho_next = densities[a + 1] if a + 1 < n_axes else None
         alpha = next_axis_backup(g, a, bounds, reading, rho_next)
         scale, m, s = gaussian.product(g.obs_mean[:, a], g.obs_sd[:, a], g.main_mean[a], g.main_sd[a])
-        backup_weight = task.gamma * alpha
-        limit = reading.backup == "sum" and rho_next is None and np.any(backup_weight > 0)
-        reward_weight = np.zeros_like(scale) if limit else scale
+        n_axis = None if densities[a] is None else densities[a] * widths[a]
+        width_next = widths[a + 1] if a + 1 < n_axes else 1.0
+        reward_weight, backup_weight = _term_weights(scale, task.gamma * alpha, reading, n_axis, width_next)
         # component k of observer o: b_o R (a product Gaussian) and gamma alpha'_o b_o
         weights = np.stack([reward_weight, backup_weight], axis=1)
         means = np.stack([m, g.obs_mean[:, a]], axis=1)
@@ -160,3 +194,28 @@ def sample_density(task: Task, n: int, reading: Reading = DEFAULT) -> np.ndarray
     """Samples per mm on each axis when n samples are drawn uniformly (Definition 2)."""
     bounds = sample_bounds(task, reading)
     return n / (bounds[:, 1] - bounds[:, 0])
+
+
+def fusion(task: Task, reading: Reading = DEFAULT) -> tuple[np.ndarray, np.ndarray]:
+    """The Bayesian answer APBI can be held against: per axis, the product of all the
+    sensors' Gaussians (the main sensor's and every observer's, under the reading's sigma
+    rule), i.e. the posterior of a position each sensor measured independently.
+    Returns its mean (the precision-weighted mean of the midpoints) and sd, mm."""
+    main, obs = task.main_array(), task.observer_array()
+    intervals = np.concatenate([main[None], obs])  # (sensors, axes, 2)
+    means, sds = gaussian.from_interval(intervals[..., 0], intervals[..., 1], reading.sigma_divisor)
+    return gaussian.fuse(means, sds, axis=0)
+
+
+def main_sensor_response(task: Task, reading: Reading = DEFAULT, shift: float = 1.0,
+                         density: float | None = None) -> np.ndarray:
+    """Per axis, how far (mm) that axis's continuous optimum moves when the main sensor's
+    interval on the same axis moves by ``shift`` mm, everything else kept: the weight of
+    the demonstrator's own reading on the answer (1 would be a full follow, 0 none)."""
+    base = closed_form(task, reading, density)
+    out = []
+    for a, axis in enumerate(task.axes):
+        moved = task.to_dict()
+        moved["main"][axis] = [v + shift for v in moved["main"][axis]]
+        out.append((closed_form(task_from_dict(moved), reading, density)[a] - base[a]) / shift)
+    return np.array(out)

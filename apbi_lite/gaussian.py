@@ -42,3 +42,12 @@ def product(m1, s1, m2, s2):
 def mass(mean, sd, lo, hi):
     """The probability N(mean, sd^2) gives to [lo, hi]: the integral of ``pdf`` there."""
     return ndtr((hi - mean) / sd) - ndtr((lo - mean) / sd)
+
+
+def fuse(means, sds, axis: int = 0):
+    """The product of Gaussians N(mean_i, sd_i^2) along ``axis``, normalised: the Bayesian
+    fusion of independent measurements. Returns (mean, sd): the precision-weighted mean
+    sum_i mean_i / sd_i^2 / sum_i 1 / sd_i^2, and sd = (sum_i 1 / sd_i^2)^(-1/2)."""
+    precision = 1.0 / np.square(np.asarray(sds, dtype=float))
+    total = precision.sum(axis=axis)
+    return (precision * np.asarray(means, dtype=float)).sum(axis=axis) / total, 1.0 / np.sqrt(total)

@@ -6,7 +6,14 @@ paper's line numbers. Deliberately slow: for n samples it evaluates the backup n
 per horizon and observation, as Algorithm 3 line 2 does, so it costs O(n^2).
 
 Horizons count down as in Algorithm 1: h = H is the first axis (x), h = 1 the last (z),
-and the backup of horizon h reads horizon h - 1; horizon 1 has nothing after it.
+and the backup of horizon h reads horizon h - 1; horizon 1 has nothing after it. Which
+axis is h = H is the project's reading (Fig. 3 shows the tree, not the order).
+
+Where the printed algorithms cannot run as they stand, the transcription repairs them,
+and each repair is a reading (:mod:`apbi_lite.readings`): the observation o is passed
+down to back and Z (``next_value``; the printed calls take none), h is reset for every
+observation (``horizon_reset``; as printed only the first observation runs), and the
+observations are combined as Definition 6 or Algorithm 2 says (``observations``).
 """
 
 from __future__ import annotations
@@ -16,6 +23,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from .readings import DEFAULT, Reading
+from .sampling import sample_bounds
 from .task import Task
 
 
@@ -49,6 +57,7 @@ def apbi_literal(task: Task, samples: Sequence[Sequence[float]], reading: Readin
     U = {h: [float(u) for u in samples[H - h]] for h in range(1, H + 1)}
     O = range(len(task.observers))  # noqa: E741 - the paper's set of observations O
     gamma = task.gamma
+    width = {h: float(hi - lo) for h, (lo, hi) in zip(range(H, 0, -1), sample_bounds(task, reading))}
     R = {h: gaussian_function(task.main[axis[h]], reading.sigma_divisor) for h in U}
     B = {(h, o): gaussian_function(task.observers[o][axis[h]], reading.sigma_divisor) for h in U for o in O}
 
@@ -64,18 +73,32 @@ def apbi_literal(task: Task, samples: Sequence[Sequence[float]], reading: Readin
     def T():  # section 4.2: the transition to the chosen next sample "is always equal to 1"
         return 1.0
 
+    ran = list(O) if reading.horizon_reset == "yes" else [O[0]]  # the observations Algorithm 1 runs
+
+    def Z_next(h, u, o):  # Z(h-1, u): the printed call takes no o; "shared" mixes the observers that run
+        if reading.next_value == "per-observer":
+            return Z(h, u, o)
+        return sum(Z(h, u, p) for p in ran) / len(ran)
+
     def back(h, U, o):  # Algorithm 4
         if h - 1 == 0:
             return 0.0  # the last horizon has no next one
         alpha_ = 0.0  # line 2
         for u in U[h - 1]:  # line 3
-            term = R_hor(h - 1, u) * T() * Z(h - 1, u, o)
+            term = R_hor(h - 1, u) * T() * Z_next(h - 1, u, o)
             alpha_ = max(alpha_, term) if reading.backup == "max" else term + alpha_  # line 4
-        return alpha_ / len(U[h - 1]) if reading.backup == "mean" else alpha_  # line 6
+        if reading.backup == "mean":
+            return alpha_ / len(U[h - 1])
+        if reading.backup == "riemann":  # times the sample spacing: the next axis's interval over n
+            return alpha_ * (width[h - 1] / len(U[h - 1]))
+        return alpha_  # line 6
 
     def calcVal(h, u, U, o):  # Algorithm 3
         alpha_ = back(h, U, o)  # line 2
-        return R_hor(h, u) + gamma * alpha_  # lines 3-4
+        reward = R_hor(h, u)
+        if reading.reward_term == "per-sample":  # Definition 6's inner sum over U of a summand free of u
+            reward = len(U[h]) * reward
+        return reward + gamma * alpha_  # lines 3-4
 
     V_hor = {h: -1.0 for h in U}  # "initially set to be -1"
     state_hor: dict[int, float] = {}
@@ -90,7 +113,7 @@ def apbi_literal(task: Task, samples: Sequence[Sequence[float]], reading: Readin
             V_total[h] = [t + v for t, v in zip(V_total[h], V)]
         else:
             V_total[h] = [max(t, v) for t, v in zip(V_total[h], V)]
-        if reading.observations == "max" or o == O[-1]:  # ... and decides once all are in
+        if reading.observations == "max" or o == ran[-1]:  # ... and decides once all are in
             V_ = V if reading.observations == "max" else V_total[h]
             V_max = max(V_)  # line 6
             s_ = U[h][V_.index(V_max)]  # line 7: the first sample reaching the max
@@ -105,8 +128,10 @@ def apbi_literal(task: Task, samples: Sequence[Sequence[float]], reading: Readin
             })
         return state_hor.get(h)  # line 12
 
+    h = H  # "Variable h assigned as the number of total horizon"
     for o in O:  # Algorithm 1, line 3
-        h = H  # each observation runs every horizon again
+        if reading.horizon_reset == "yes":
+            h = H  # the repair: each observation runs every horizon again
         while h != 0:  # line 4
             PBViteration(h, U, o)  # line 5
             h = h - 1  # line 6

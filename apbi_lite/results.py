@@ -54,6 +54,11 @@ def wilson_interval(successes: int, n: int, confidence: float = 0.95) -> tuple[f
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
+def share_text(share: float, interval: tuple[float, float]) -> str:
+    """A share with its interval, in percent: "7.5% [6.0, 9.3]"."""
+    return f"{100 * share:.1f}% [{100 * interval[0]:.1f}, {100 * interval[1]:.1f}]"
+
+
 @dataclass(frozen=True)
 class Solution:
     """A policy and how it was found. ``samples`` and ``values`` hold, per axis, the
@@ -70,6 +75,9 @@ class Solution:
     step: float | None = None  # dense: the grid step, mm
     samples: dict[str, np.ndarray] = field(default_factory=dict)
     values: dict[str, np.ndarray] = field(default_factory=dict)
+    #: fusion: per entry (fused_sd_mm, apbi_optimum_mm, apbi_minus_fusion_mm,
+    #: apbi_minus_fusion_sd), a value per axis
+    comparison: dict[str, dict[str, float]] = field(default_factory=dict)
 
     def as_array(self) -> np.ndarray:
         """The policy as an (axes,) array in the task's axis order."""
@@ -86,6 +94,7 @@ class Solution:
             "step_mm": self.step,
             "scheme": self.scheme,
             "reading": self.reading.to_dict(),
+            **({"comparison": self.comparison} if self.comparison else {}),
         }
 
 
@@ -130,6 +139,10 @@ class CountStats:
         seeds = len(self.errors)
         return wilson_interval(round(self.within(mm) * seeds), seeds, confidence)
 
+    def within_text(self, mm: float) -> str:
+        """:meth:`within` with its 95% Wilson interval, as the notebooks quote it."""
+        return share_text(self.within(mm), self.within_interval(mm))
+
     def to_dict(self, axes: Sequence[str]) -> dict[str, Any]:
         count = {"samples": self.samples} if self.samples is not None else {"budget": self.budget}
         return {
@@ -137,7 +150,9 @@ class CountStats:
             "median_error_mm": round(self.median_error_mm, 4),
             "p95_error_mm": round(self.p95_error_mm, 4),
             "within_1mm": round(self.within(1.0), 4),
+            "within_1mm_ci": [round(v, 4) for v in self.within_interval(1.0)],
             "within_2mm": round(self.within(2.0), 4),
+            "within_2mm_ci": [round(v, 4) for v in self.within_interval(2.0)],
             "median_abs_error_mm": {a: round(float(v), 4)
                                     for a, v in zip(axes, np.median(np.abs(self.errors), axis=0))},
             "target_mm": {a: round(float(v), 4) for a, v in zip(axes, self.target)},
@@ -199,15 +214,15 @@ class Study:
         if paper:
             head += f"  {'Paper (mm)':<{5 * len(axes)}}"
             sub += "  " + "".join(f"{a:>5}" for a in axes)
-        head += f"  {'Error over seeds (mm)':<22}  {'Share within':<13}  Drift"
-        sub += f"  {'median':>10}{'p95':>12}  {'1 mm':>6} {'2 mm':>6}  {'(mm)':>5}"
+        head += f"  {'Error over seeds (mm)':<22}  {'Share within (95% Wilson interval)':<38}  Drift"
+        sub += f"  {'median':>10}{'p95':>12}  {'1 mm':>19} {'2 mm':>19}  {'(mm)':>5}"
         lines += [head, sub]
         for r in self.rows:
             line = f"{r.evaluations:>7}  " + "".join(f"{v:>7.{places}f}" for v in r.picks[seed_index])
             if paper:
                 line += "  " + "".join(f"{v:>5d}" for v in TABLE2[r.evaluations])
-            line += (f"  {r.median_error_mm:>10.2f}{r.p95_error_mm:>12.2f}  {r.within(1):>6.1%} {r.within(2):>6.1%}"
-                     f"  {r.drift_mm:>5.2f}")
+            line += (f"  {r.median_error_mm:>10.2f}{r.p95_error_mm:>12.2f}  {r.within_text(1):>19}"
+                     f" {r.within_text(2):>19}  {r.drift_mm:>5.2f}")
             lines.append(line)
         return "\n".join(lines)
 
@@ -216,9 +231,11 @@ class Study:
         count = "budget" if self.counts_budgets else "samples"
         out = io.StringIO()
         writer = csv.writer(out, lineterminator="\n")
-        writer.writerow([count, "median_error_mm", "p95_error_mm", "within_1mm", "within_2mm", "drift_mm",
+        shares = [f"within_{mm}mm{end}" for mm in (1, 2) for end in ("", "_ci_low", "_ci_high")]
+        writer.writerow([count, "median_error_mm", "p95_error_mm", *shares, "drift_mm",
                          *(f"target_{a}_mm" for a in self.task.axes)])
         for rec in self.records():
-            writer.writerow([rec[count], rec["median_error_mm"], rec["p95_error_mm"], rec["within_1mm"],
-                             rec["within_2mm"], rec["drift_mm"], *rec["target_mm"].values()])
+            share_values = [v for mm in (1, 2) for v in (rec[f"within_{mm}mm"], *rec[f"within_{mm}mm_ci"])]
+            writer.writerow([rec[count], rec["median_error_mm"], rec["p95_error_mm"], *share_values,
+                             rec["drift_mm"], *rec["target_mm"].values()])
         return out.getvalue()

@@ -4,6 +4,8 @@ the method.
 Methods of ``solve``: ``"uniform"``, APBI on uniformly drawn samples as the paper runs it
 (section 4.3); ``"dense"``, APBI on a grid (the paper's "fine discretization");
 ``"closed-form"``, the continuous optimum the sampled algorithm converges to;
+``"fusion"``, not APBI but the Bayesian answer beside it (the product of all the sensors'
+Gaussians, :func:`apbi_lite.exact.fusion`), with how far APBI's optimum sits from it;
 ``"adaptive"``, a fixed budget of evaluations per axis placed by an adaptive scheme
 (:mod:`apbi_lite.adaptive`). Each returns a :class:`~apbi_lite.results.Solution` whose
 ``policy`` maps each axis to millimetres. ``study`` runs ``"uniform"`` or ``"adaptive"``
@@ -20,14 +22,14 @@ from .adaptive import DEFAULT_BUDGET, DEFAULT_SCHEME, solve_adaptive, study_adap
 from .algorithm import Picks, apbi
 from .convergence.study import uniform_study
 from .errors import InputError
-from .exact import closed_form, dense_grid
+from .exact import closed_form, dense_grid, fusion
 from .paper import TABLE2_SAMPLES
 from .readings import DEFAULT, Reading
 from .results import Solution, Study
 from .sampling import check_sample_count, check_seed, uniform_samples
 from .task import Task, paper_task
 
-METHODS = ("uniform", "dense", "closed-form", "adaptive")
+METHODS = ("uniform", "dense", "closed-form", "fusion", "adaptive")
 STUDY_METHODS = ("uniform", "adaptive")
 
 
@@ -50,6 +52,8 @@ def solve(task: Task | None = None, n_samples: int = 300, seed: int = 0, method:
     if method == "closed-form":
         optimum = closed_form(task, reading)
         return Solution(task, dict(zip(task.axes, map(float, optimum))), method, reading)
+    if method == "fusion":
+        return _fusion(task, reading)
     if method == "adaptive":
         return solve_adaptive(task, scheme or DEFAULT_SCHEME, DEFAULT_BUDGET if budget is None else budget, seed,
                               reading)
@@ -67,6 +71,19 @@ def study(task: Task | None = None, samples: Iterable[int] = TABLE2_SAMPLES, see
     if method == "adaptive":
         return study_adaptive(task, samples, seeds, scheme or DEFAULT_SCHEME, reading)
     raise InputError("method", f"unknown method {method!r}; choose from {', '.join(STUDY_METHODS)}")
+
+
+def _fusion(task: Task, reading: Reading) -> Solution:
+    """The fused belief's mean as the policy, and APBI's continuous optimum against it."""
+    mean, sd = fusion(task, reading)
+    offset = closed_form(task, reading) - mean
+
+    def per_axis(values: np.ndarray) -> dict[str, float]:
+        return dict(zip(task.axes, map(float, values)))
+
+    comparison = {"fused_sd_mm": per_axis(sd), "apbi_optimum_mm": per_axis(mean + offset),
+                  "apbi_minus_fusion_mm": per_axis(offset), "apbi_minus_fusion_sd": per_axis(offset / sd)}
+    return Solution(task, per_axis(mean), "fusion", reading, comparison=comparison)
 
 
 def _from_picks(task: Task, method: str, reading: Reading, samples: Sequence[np.ndarray], picks: Picks,

@@ -2,6 +2,7 @@
 a hand-computed value, and properties any reading must keep."""
 
 import itertools
+import random
 
 import numpy as np
 import pytest
@@ -12,15 +13,25 @@ from apbi_lite import gaussian
 from apbi_lite.algorithm import apbi, observer_values
 from apbi_lite.exact import axis_objectives
 from apbi_lite.literal import LiteralTrace, apbi_literal
-from apbi_lite.readings import DEFAULT, OPTIONS, Reading
+from apbi_lite.readings import DEFAULT, LATER_OPTIONS, OPTIONS, Reading
 from apbi_lite.sampling import uniform_samples
 from apbi_lite.solver import solve
 from apbi_lite.task import paper_task, task_from_dict
 
 ALL_READINGS = [Reading(*combo) for combo in itertools.product(*OPTIONS.values())]
+#: The literal transcription is O(n^2) per call: every combination of the first five
+#: options (the later ones at their defaults), each later option alone, and a fixed
+#: sample of the full product, rather than all of its combinations.
+FIRST_FIVE = [r for r in ALL_READINGS if all(getattr(r, f) == getattr(DEFAULT, f) for f in LATER_OPTIONS)]
+CHECKED = FIRST_FIVE + DEFAULT.variations() + random.Random(0).sample(ALL_READINGS, 60)
 
 
-@pytest.mark.parametrize("reading", ALL_READINGS, ids=lambda r: r.label())
+def test_the_checked_readings_cover_every_option():
+    for name, choices in OPTIONS.items():
+        assert {getattr(r, name) for r in CHECKED} == set(choices), name
+
+
+@pytest.mark.parametrize("reading", CHECKED, ids=lambda r: r.label())
 def test_vectorised_picks_the_same_samples_as_the_literal_transcription(reading):
     task = paper_task()
     for seed in (0, 1):
@@ -42,6 +53,29 @@ def test_the_value_of_one_sample_by_hand():
     alpha_y = [sum(n(v, 40, 44) * n(v, *oy) for v in u) for oy in obs_y]
     expected = sum(n(37.0, *ox) * (n(37.0, 35, 44) + 0.95 * a) for ox, a in zip(obs_x, alpha_y))
     v_x = observer_values(task, [u, u, u])[0].sum(axis=0)
+    assert v_x[0] == pytest.approx(expected, rel=1e-13)
+
+
+@pytest.mark.parametrize("change", [{"next_value": "shared"}, {"reward_term": "per-sample"}, {"backup": "riemann"},
+                                    {"horizon_reset": "no"}])
+def test_the_value_of_one_sample_by_hand_under_each_later_reading(change):
+    """As above, with each later option written out: a shared alpha' whose Z is the
+    observers' mixture, the reward counted n times, the sum times the spacing 150 / n,
+    or the first observer alone."""
+    task, reading = paper_task(), DEFAULT.with_(**change)
+    u = np.array([37.0, 60.0])
+    n = lambda v, lo, hi: gaussian.pdf(v, (lo + hi) / 2, (hi - lo) / 4)  # noqa: E731 - 2-sigma rule
+    obs_x, obs_y = [o["x"] for o in task.observers], [o["y"] for o in task.observers]
+    if reading.horizon_reset == "no":
+        obs_x, obs_y = obs_x[:1], obs_y[:1]
+    alpha_y = [sum(n(v, 40, 44) * n(v, *oy) for v in u) for oy in obs_y]
+    if reading.next_value == "shared":
+        alpha_y = [sum(n(v, 40, 44) * sum(n(v, *oy) for oy in obs_y) / 3 for v in u)] * 3
+    if reading.backup == "riemann":
+        alpha_y = [a * 150 / 2 for a in alpha_y]
+    reward = n(37.0, 35, 44) * (2 if reading.reward_term == "per-sample" else 1)
+    expected = sum(n(37.0, *ox) * (reward + 0.95 * a) for ox, a in zip(obs_x, alpha_y))
+    v_x = observer_values(task, [u, u, u], reading)[0].sum(axis=0)
     assert v_x[0] == pytest.approx(expected, rel=1e-13)
 
 

@@ -167,3 +167,33 @@ def test_a_failed_plot_leaves_no_file(tmp_path):
     bad.write_text(_task_with(gamma=2))
     assert run("study", bad, "--plot", target).returncode == 2
     assert list(tmp_path.iterdir()) == [bad]
+
+
+def test_new_reading_flags_reach_the_solver():
+    flags = ["--next-value", "shared", "--reward-term", "per-sample", "--horizon-reset", "no", "--backup", "riemann"]
+    out = json.loads(run("solve", "--samples", 54, *flags, "--json").stdout)
+    reading = solve().reading.with_(next_value="shared", reward_term="per-sample", horizon_reset="no",
+                                    backup="riemann")
+    assert out["reading"] == reading.to_dict()
+    assert out["policy"] == solve(n_samples=54, reading=reading).policy
+    help_text = run("solve", "--help").stdout
+    assert all(flag in help_text for flag in flags[::2])
+
+
+def test_solve_fusion_text_and_json_by_hand():
+    """x under the 2-sigma rule: midpoints 39.5, 36.5, 39, 37 with sd 9/4, 7/4, 16/4, 10/4."""
+    from fractions import Fraction as F
+
+    means, sds = [F(79, 2), F(73, 2), F(39), F(37)], [F(9, 4), F(7, 4), F(4), F(10, 4)]
+    precision = [1 / s**2 for s in sds]
+    fused_x = sum(m * p for m, p in zip(means, precision)) / sum(precision)
+    out = json.loads(run("solve", "--method", "fusion", "--json").stdout)
+    assert out["method"] == "fusion" and out["policy"]["x"] == pytest.approx(float(fused_x), rel=1e-13)
+    c = out["comparison"]
+    assert c["fused_sd_mm"]["x"] == pytest.approx(float(sum(precision)) ** -0.5, rel=1e-13)
+    optimum = solve(method="closed-form").policy
+    for a in "xyz":
+        assert c["apbi_minus_fusion_mm"][a] == pytest.approx(optimum[a] - out["policy"][a], abs=1e-12)
+        assert c["apbi_minus_fusion_sd"][a] == pytest.approx(c["apbi_minus_fusion_mm"][a] / c["fused_sd_mm"][a])
+    text = run("solve", "--method", "fusion").stdout
+    assert "Bayesian answer" in text and f"{out['policy']['x']:8.3f} mm" in text and "sd)" in text

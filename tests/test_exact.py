@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy import optimize
 
-from apbi_lite.exact import axis_objectives, closed_form, dense_grid
+from apbi_lite.exact import axis_objectives, closed_form, dense_grid, main_sensor_response
 from apbi_lite.readings import DEFAULT, OPTIONS, Reading
 from apbi_lite.task import paper_task, task_from_dict
 
@@ -51,3 +51,58 @@ def test_the_summed_backup_moves_the_optimum_with_the_sample_density():
     mean_backup = DEFAULT.with_(backup="mean")
     np.testing.assert_allclose(closed_form(paper_task(), mean_backup, density=1.0),
                                closed_form(paper_task(), mean_backup), atol=1e-12)
+
+
+@pytest.mark.parametrize("reading", DEFAULT.variations(), ids=lambda r: r.label())
+@pytest.mark.parametrize("task", [paper_task(), TWO_PEAKS], ids=["paper", "two-peaks"])
+def test_each_later_reading_s_closed_form_agrees_with_a_0001_mm_grid(task, reading):
+    """The closed form of every later option (and the riemann backup), taken alone from
+    the default, against APBI run on a grid of 150 001 points per axis."""
+    _, picks = dense_grid(task, 0.001, reading)
+    np.testing.assert_allclose(picks.policy, closed_form(task, reading), atol=0.01)
+
+
+@pytest.mark.parametrize("reading", [DEFAULT.with_(next_value="shared", backup=b) for b in OPTIONS["backup"]]
+                         + [DEFAULT.with_(reward_term="per-sample", backup=b) for b in OPTIONS["backup"]]
+                         + [DEFAULT.with_(horizon_reset="no", observations="max")], ids=lambda r: r.label())
+def test_later_readings_at_a_grid_density_are_that_grids_optimum(reading):
+    _, fine = dense_grid(paper_task(), 0.01, reading)
+    np.testing.assert_allclose(fine.policy, closed_form(paper_task(), reading, density=100.0), atol=0.01)
+
+
+def test_the_riemann_backup_and_the_per_sample_reward_do_not_move_with_the_density():
+    for reading in (DEFAULT.with_(backup="riemann"), DEFAULT.with_(reward_term="per-sample")):
+        np.testing.assert_allclose(closed_form(paper_task(), reading, density=0.36),
+                                   closed_form(paper_task(), reading), atol=1e-9)
+
+
+def test_horizon_reset_no_is_the_first_observer_alone():
+    """Algorithm 1 as printed runs the first observation only: the same as a task whose
+    only observer is the first."""
+    first_only = task_from_dict({**paper_task().to_dict(), "observers": paper_task().to_dict()["observers"][:1]})
+    np.testing.assert_allclose(closed_form(paper_task(), DEFAULT.with_(horizon_reset="no")),
+                               closed_form(first_only), atol=1e-12)
+
+
+def test_in_the_dense_limit_the_main_sensor_has_no_weight_on_its_own_axis_but_the_last():
+    """Default reading: moving the main sensor's x (or y) interval leaves the x (or y)
+    optimum where it was; z, which has no next axis, follows its main sensor."""
+    response = main_sensor_response(paper_task())
+    assert response[0] == 0.0 and response[1] == 0.0 and response[2] > 0.5
+    # the summed backup's weight grows with n: at a finite density the main sensor still counts
+    assert main_sensor_response(paper_task(), density=1.0)[1] > 0.1
+    for reading in (DEFAULT.with_(backup="riemann"), DEFAULT.with_(reward_term="per-sample"),
+                    DEFAULT.with_(backup="mean")):
+        assert abs(main_sensor_response(paper_task(), reading)[1]) > 0.1, reading.label()
+    for reading in (DEFAULT.with_(next_value="shared"), DEFAULT.with_(horizon_reset="no")):
+        assert np.all(main_sensor_response(paper_task(), reading)[:2] == 0.0), reading.label()
+
+
+def test_main_sensor_response_against_a_moved_dense_grid():
+    """The same finding without the closed form: APBI on a 0.01 mm grid, main x moved by 2 mm."""
+    moved = paper_task().to_dict()
+    moved["main"]["x"] = [37, 46]
+    for r, follows in ((DEFAULT, False), (DEFAULT.with_(reward_term="per-sample"), True)):
+        before = dense_grid(paper_task(), 0.01, r)[1].policy[0]
+        after = dense_grid(task_from_dict(moved), 0.01, r)[1].policy[0]
+        assert (abs(after - before) > 0.5) == follows

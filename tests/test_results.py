@@ -39,3 +39,28 @@ def test_a_rows_interval_is_the_wilson_interval_of_its_share():
     row = CountStats(10, None, errors, errors, np.zeros(2), 0.0)
     assert row.within(1.0) == 0.5 == share_within(errors, 1.0)
     assert row.within_interval(1.0) == wilson_interval(2, 4)
+
+
+def test_a_study_s_json_and_csv_carry_each_share_s_wilson_interval():
+    from scipy.stats import binomtest
+
+    from apbi_lite.solver import study
+
+    result = study(samples=[54], seeds=200)
+    (record,) = result.records()
+    row = result.rows[0]
+    for mm in (1, 2):
+        k = int(np.sum(np.all(np.abs(row.errors) <= mm + 1e-9, axis=1)))
+        peer = binomtest(k, 200).proportion_ci(confidence_level=0.95, method="wilson")
+        assert record[f"within_{mm}mm"] == pytest.approx(k / 200, abs=1e-4)
+        assert record[f"within_{mm}mm_ci"] == pytest.approx([peer.low, peer.high], abs=1e-4)
+    header, values = result.csv().splitlines()
+    csv_row = dict(zip(header.split(","), map(float, values.split(","))))
+    assert [csv_row["within_1mm_ci_low"], csv_row["within_1mm_ci_high"]] == record["within_1mm_ci"]
+    assert row.within_text(1) in result.table()
+
+
+def test_share_text_formats_like_the_notebooks():
+    from apbi_lite.results import share_text
+
+    assert share_text(0.075, wilson_interval(75, 1000)) == "7.5% [6.0, 9.3]"

@@ -64,12 +64,18 @@ def _run_solve(args) -> int:
         return 0
     how = {"uniform": f"{args.samples} uniform samples, seed {args.seed}", "dense": f"a {args.step:g} mm grid",
            "closed-form": "the closed-form continuous optimum",
+           "fusion": "the fused sensors (the product of their Gaussians), beside APBI's continuous optimum",
            "adaptive": f"{args.budget} evaluations per axis placed by the {args.scheme} scheme, seed {args.seed}",
            }[args.method]
-    print(f"APBI policy from {how}")
+    print(f"{'Bayesian answer' if args.method == 'fusion' else 'APBI policy'} from {how}")
     print(f"reading: {result.reading.label()}")
+    c = result.comparison
     for axis, mm in result.policy.items():
-        print(f"  {axis}: {mm:8.3f} mm")
+        line = f"  {axis}: {mm:8.3f} mm"
+        if c:
+            line += (f"  (sd {c['fused_sd_mm'][axis]:.3f} mm; APBI {c['apbi_optimum_mm'][axis]:.3f} mm, "
+                     f"{c['apbi_minus_fusion_mm'][axis]:+.3f} mm = {c['apbi_minus_fusion_sd'][axis]:+.2f} sd)")
+        print(line)
     return 0
 
 

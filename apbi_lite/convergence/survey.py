@@ -128,10 +128,16 @@ class ReadingRow:
         return flip_margin(self.optimum)
 
 
+#: The backups of the full product; the riemann backup joins the later options, varied
+#: one at a time from the default (:meth:`apbi_lite.readings.Reading.variations`).
+PRODUCT_BACKUPS = ("sum", "mean", "max")
+
+
 def all_readings(sample_sets: Sequence[str] = ("shared",)) -> list[Reading]:
-    """Every sigma rule x observation combination x backup x sample rounding (in the
-    order of :data:`apbi_lite.readings.OPTIONS`), for the given sample-set options."""
-    choices = [OPTIONS["sigma"], OPTIONS["observations"], OPTIONS["backup"], OPTIONS["rounding"], tuple(sample_sets)]
+    """Every sigma rule x observation combination x backup (sum, mean, max) x sample
+    rounding (in the order of :data:`apbi_lite.readings.OPTIONS`), for the given
+    sample-set options; the later options stay at their defaults."""
+    choices = [OPTIONS["sigma"], OPTIONS["observations"], PRODUCT_BACKUPS, OPTIONS["rounding"], tuple(sample_sets)]
     return [Reading(*c) for c in itertools.product(*choices)]
 
 

@@ -82,6 +82,8 @@ def axis_curves(task: Task, axis: str, reading: Reading = DEFAULT, n: int = 150,
     density = sample_density(task, n, reading)[a + 1] if a + 1 < len(task.axes) else None
     alpha_next = next_axis_backup(g, a, bounds, reading, density)
     reward, beliefs = g.reward(a, u), g.belief(a, u)
+    if reading.reward_term == "per-sample":  # Definition 6's inner sum: n times the reward
+        reward = n * reward
     values = beliefs * (reward + task.gamma * alpha_next[:, None])
     return AxisCurves(axis, n, u, reward, beliefs, alpha_next, values, combine(values, reading),
                       combine(beliefs * reward, reading))
