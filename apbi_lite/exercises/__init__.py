@@ -8,14 +8,14 @@ One module per topic: ``primer`` (notebook 01), ``model`` (02-03), ``study`` (04
 
 from .adaptive import check_cem_update
 from .checking import Feedback, run_check
-from .model import check_axis_value, check_belief, check_calc_val, check_pick_prediction
+from .model import PREDICTION_SAMPLES, check_axis_value, check_belief, check_calc_val, check_pick_prediction
 from .primer import check_belief_update
-from .study import check_hit_probability, check_share_within, check_sigma, check_y_direction
+from .study import check_expected_backup, check_hit_probability, check_share_within, check_y_direction
 
 __all__ = [
     "Feedback", "run_check",
     "check_belief_update",
-    "check_belief", "check_calc_val", "check_pick_prediction", "check_axis_value",
-    "check_sigma", "check_y_direction", "check_share_within", "check_hit_probability",
+    "check_belief", "check_calc_val", "check_pick_prediction", "check_axis_value", "PREDICTION_SAMPLES",
+    "check_expected_backup", "check_y_direction", "check_share_within", "check_hit_probability",
     "check_cem_update",
 ]

@@ -10,59 +10,85 @@ import numpy as np
 
 from ..convergence.study import uniform_study
 from ..exact import closed_form
-from ..gaussian import from_interval
-from ..readings import DEFAULT, SIGMA_DIVISORS
+from ..gaussian import pdf, product
+from ..readings import DEFAULT
 from ..sampling import uniform_samples
 from ..task import paper_task, with_gamma
 from .checking import Feedback, diagnose, first_mistake, run_check
 
-# --- Notebook 04, exercise 1: the standard deviation under a sigma rule --------------
+# --- Notebook 04, exercise 1: the summed backup's expectation grows linearly in n ----
 
-#: Intervals of Table 1 to try (main x, main y, observer 2 x, observer 3 z), in mm.
-_INTERVALS = [(35.0, 44.0), (40.0, 44.0), (31.0, 47.0), (39.0, 46.0)]
+#: (reward R = (mean, sd), observation Z = (mean, sd), sampling interval) to try, in mm:
+#: Table 1's y (main, observer 1) on 0..150, and a pair near the interval's end, where
+#: part of the product's mass falls outside the samples' reach.
+_BACKUP_CASES = [((42.0, 1.0), (42.5, 0.75), (0.0, 150.0)), ((148.0, 2.0), (149.0, 3.0), (0.0, 150.0))]
+_BACKUP_COUNTS = (1, 54, 300)
 
-#: How a k-sigma rule is misread: the divisor used instead of 2k, and what to say.
-_SIGMA_MISTAKES: list[tuple[Callable[[float, float, str], float | None], str]] = [
-    (lambda lo, hi, rule: (hi - lo) / float(rule.split("-")[0]) if rule.endswith("-sigma") else None,
-     "you divided the width by k; under '{rule}' the interval is the mean +- k sd, so it spans 2k sd: "
-     "divide the width by 2k"),
-    (lambda lo, hi, rule: (hi - lo) ** 2 / 12 if rule == "uniform-variance" else None,
-     "width^2 / 12 is the uniform's variance; the standard deviation is its square root, width / sqrt(12)"),
-    (lambda lo, hi, rule: (hi - lo) / 12 if rule == "uniform-variance" else None,
-     "you divided by 12; the uniform's variance is width^2 / 12, so the sd is width / sqrt(12)"),
-    (lambda lo, hi, rule: ((hi - lo) / SIGMA_DIVISORS[rule]) ** 2 if rule in SIGMA_DIVISORS else None,
-     "that is the variance; return the standard deviation (its square root)"),
-    (lambda lo, hi, rule: (lo + hi) / 2,
-     "that is the mean (the midpoint); the question asks for the standard deviation"),
+
+def _product_integral(reward, observation, interval) -> tuple[float, float]:
+    """The integral of R Z over the interval (by scipy's quad: independent of the closed
+    form the student derives), and over the whole line."""
+    from scipy.integrate import quad
+
+    def integrand(u: float) -> float:
+        return float(pdf(u, *reward) * pdf(u, *observation))
+
+    peak = float(product(reward[0], reward[1], observation[0], observation[1])[1])
+    inside = quad(integrand, *interval, points=[min(max(peak, interval[0]), interval[1])], limit=200)[0]
+    return inside, float(product(reward[0], reward[1], observation[0], observation[1])[0])
+
+
+_BACKUP_MISTAKES: list[tuple[Callable[..., float | None], str]] = [
+    (lambda n, r, z, iv, inside, line: n * inside,
+     "you multiplied the integral by n: each sample is uniform on [lo, hi], so one term's expectation is the "
+     "integral times the density 1 / (hi - lo)"),
+    (lambda n, r, z, iv, inside, line: inside / (iv[1] - iv[0]),
+     "that is one term's expectation (the mean backup); Algorithm 4 adds n of them"),
+    (lambda n, r, z, iv, inside, line: n / (iv[1] - iv[0]) * line,
+     "you integrated over the whole line; the samples, and so the sum, only cover [lo, hi]: use the product "
+     "Gaussian's mass there"),
+    (lambda n, r, z, iv, inside, line: n / (iv[1] - iv[0]) * inside / line,
+     "you left out the product's scale N(m1; m2, s1^2 + s2^2): R Z is that scale times a normalised Gaussian"),
 ]
+
+
+def check_expected_backup(answer: Callable[[int, tuple, tuple, tuple], float]) -> Feedback:
+    """Check ``answer(n, reward, observation, interval)``: the expectation of Algorithm 4's
+    summed backup, sum over n uniform samples u' on the interval of R(u') Z(u'), with R
+    and Z Gaussians given as (mean, sd)."""
+
+    def compare() -> list[str]:
+        for reward, observation, interval in _BACKUP_CASES:
+            inside, line = _product_integral(reward, observation, interval)
+            got = {n: float(answer(n, reward, observation, interval)) for n in _BACKUP_COUNTS}
+            for n in _BACKUP_COUNTS:
+                expected = n / (interval[1] - interval[0]) * inside
+                args = (n, reward, observation, interval, inside, line)
+                if _same(got[n], expected):
+                    continue
+                why = (first_mistake(got[n], _BACKUP_MISTAKES, args, partial(_near_wrong, expected))
+                       or f"expected {expected:.6g}, got {got[n]:.6g}")
+                if not math.isclose(got[_BACKUP_COUNTS[-1]], _BACKUP_COUNTS[-1] * got[1], rel_tol=1e-6):
+                    why += "; and it should grow linearly in n (300 samples: 300 times one sample's)"
+                return [f"R = N{reward}, Z = N{observation} on {list(interval)}, n = {n}: {why}"]
+        return []
+
+    return run_check("expected summed backup", compare,
+                     "n / (hi - lo) x scale x mass: linear in n, so the backup outgrows the reward term")
 
 
 def _same(a: float, b: float) -> bool:
     return math.isclose(a, b, rel_tol=1e-9)
 
 
+def _near_wrong(expected: float, got: float, wrong: float) -> bool:
+    """Like :func:`_wrong_and_same`, to the precision of a numerical integral."""
+    return not math.isclose(wrong, expected, rel_tol=1e-9) and math.isclose(got, wrong, rel_tol=1e-7)
+
+
 def _wrong_and_same(expected: float, got: float, wrong: float) -> bool:
     """``got`` is the mistake's answer, and that answer is not (by chance) the right one."""
     return not math.isclose(wrong, expected, abs_tol=1e-12) and math.isclose(got, wrong, abs_tol=1e-12)
-
-
-def check_sigma(answer: Callable[[float, float, str], float]) -> Feedback:
-    """Check ``answer(lo, hi, rule)``, the standard deviation of the Gaussian built from
-    a sensor interval [lo, hi] (mm) under each sigma rule of :mod:`apbi_lite.readings`."""
-
-    def compare() -> list[str]:
-        for rule, divisor in SIGMA_DIVISORS.items():
-            for lo, hi in _INTERVALS:
-                expected = float(from_interval(lo, hi, divisor)[1])
-                got = float(answer(lo, hi, rule))
-                why = diagnose(got, expected, _same, _SIGMA_MISTAKES, (lo, hi, rule),
-                               f"expected {expected:.4f} mm (width / {divisor:.4g}), got {got:.4f}")
-                if why:
-                    return [f"rule '{rule}', interval [{lo:g}, {hi:g}] mm: {why.format(rule=rule)}"]
-        return []
-
-    return run_check("sigma rule", compare,
-                     "right for every rule on four of Table 1's intervals (main y under '2-sigma': 1 mm)")
 
 
 # --- Notebook 04, exercise 2: which way does y move? ---------------------------------

@@ -9,39 +9,53 @@ import pytest
 from apbi_lite import exercises
 from apbi_lite.exercises.study import Y_CHANGES, hit_probability, true_direction
 
-SIGMA_DIVISOR = {"1-sigma": 2, "1.5-sigma": 3, "2-sigma": 4, "3-sigma": 6, "uniform-variance": math.sqrt(12)}
-
 
 def stub(*args, **kwargs):
     raise NotImplementedError
 
 
-# --- 04: sigma ---------------------------------------------------------------------
+# --- 04: the expected summed backup --------------------------------------------------
 
-def test_sigma_reference_passes():
-    fb = exercises.check_sigma(lambda lo, hi, rule: (hi - lo) / SIGMA_DIVISOR[rule])
-    assert fb.done and fb.passed
+def reference_backup(n, reward, observation, interval):
+    """By hand: n / width x N(m1; m2, s1^2 + s2^2) x the product Gaussian's mass on [lo, hi]."""
+    (m1, s1), (m2, s2), (lo, hi) = reward, observation, interval
+    v = s1**2 * s2**2 / (s1**2 + s2**2)
+    m = v * (m1 / s1**2 + m2 / s2**2)
+    scale = math.exp(-((m1 - m2) ** 2) / (2 * (s1**2 + s2**2))) / math.sqrt(2 * math.pi * (s1**2 + s2**2))
+    phi = lambda t: 0.5 * (1 + math.erf(t / math.sqrt(2)))  # noqa: E731
+    return n / (hi - lo) * scale * (phi((hi - m) / math.sqrt(v)) - phi((lo - m) / math.sqrt(v)))
+
+
+def test_expected_backup_reference_passes():
+    fb = exercises.check_expected_backup(reference_backup)
+    assert fb.passed, str(fb)
+
+
+def test_expected_backup_agrees_with_a_monte_carlo_sum():
+    """The reference itself, against the average of Algorithm 4's sum over many draws."""
+    rng = np.random.default_rng(0)
+    u = rng.uniform(0, 150, size=(20_000, 54))
+    pdf = lambda x, m, s: np.exp(-0.5 * ((x - m) / s) ** 2) / (s * math.sqrt(2 * math.pi))  # noqa: E731
+    sums = (pdf(u, 42, 1) * pdf(u, 42.5, 0.75)).sum(axis=1)
+    assert sums.mean() == pytest.approx(reference_backup(54, (42, 1), (42.5, 0.75), (0, 150)), rel=0.02)
 
 
 @pytest.mark.parametrize("wrong, says", [
-    (lambda lo, hi, rule: (hi - lo) / {"1-sigma": 1, "1.5-sigma": 1.5, "2-sigma": 2, "3-sigma": 3,
-                                       "uniform-variance": math.sqrt(12)}[rule], "divide the width by 2k"),
-    (lambda lo, hi, rule: (hi - lo) / SIGMA_DIVISOR[rule] if rule != "uniform-variance" else (hi - lo) ** 2 / 12,
-     "width^2 / 12 is the uniform's variance"),
-    (lambda lo, hi, rule: ((hi - lo) / SIGMA_DIVISOR[rule]) ** 2, "that is the variance"),
-    (lambda lo, hi, rule: (lo + hi) / 2, "that is the mean"),
-    (lambda lo, hi, rule: 1.0, "expected"),
+    (lambda n, r, z, iv: reference_backup(n, r, z, iv) * (iv[1] - iv[0]), "density 1 / (hi - lo)"),
+    (lambda n, r, z, iv: reference_backup(1, r, z, iv), "the mean backup"),
+    (lambda n, r, z, iv: reference_backup(n, r, z, (-1e9, 1e9)) * 2e9 / (iv[1] - iv[0]), "whole line"),
+    (lambda n, r, z, iv: reference_backup(n, r, z, iv) / (reference_backup(1, r, z, (-1e9, 1e9)) * 2e9),
+     "left out the product's scale"),
 ])
-def test_sigma_mistakes_are_named(wrong, says):
-    fb = exercises.check_sigma(wrong)
-    assert fb.done and not fb.passed
-    assert says in fb.messages[0]
+def test_expected_backup_mistakes_are_named(wrong, says):
+    fb = exercises.check_expected_backup(wrong)
+    assert not fb.passed and says in fb.messages[0], str(fb)
 
 
-def test_sigma_stub_and_crash():
-    assert str(exercises.check_sigma(stub)).startswith("sigma rule: not done yet")
-    fb = exercises.check_sigma(lambda lo, hi, rule: {}[rule])
-    assert fb.done and not fb.passed and "raised KeyError" in fb.messages[0]
+def test_expected_backup_that_does_not_grow_is_told_so():
+    fb = exercises.check_expected_backup(lambda n, r, z, iv: 0.01)
+    assert not fb.passed and "grow linearly in n" in fb.messages[0]
+    assert str(exercises.check_expected_backup(stub)).startswith("expected summed backup: not done yet")
 
 
 # --- 04: which way y moves ------------------------------------------------------------
@@ -56,7 +70,6 @@ EXPECTED = {
     "observations max instead of sum": "down",
     "per-axis sample sets instead of shared, 300 samples": "same",
 }
-
 
 def test_true_directions_are_the_ones_worked_out_by_hand():
     assert set(Y_CHANGES) == set(EXPECTED)
