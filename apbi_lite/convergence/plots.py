@@ -46,6 +46,30 @@ def convergence_figure(result: Study):
     return fig
 
 
+def error_slopes_figure(result: Study, anchor: int | None = None):
+    """The median and 95th-percentile error and the drift against n on log-log axes, with
+    reference slopes 1/n and 1/sqrt(n) drawn through the median at ``anchor`` (default:
+    the smallest count): a power law is a straight line, its slope the exponent."""
+    import matplotlib.pyplot as plt
+
+    n = np.array([r.evaluations for r in result.rows], dtype=float)
+    dist = np.array([r.distance for r in result.rows])
+    median = np.median(dist, axis=1)
+    i = 0 if anchor is None else int(np.flatnonzero(n == anchor)[0])
+    fig, ax = plt.subplots(figsize=(9, 4.4), constrained_layout=True)
+    ax.loglog(n, median, "o-", label="median error over seeds")
+    ax.loglog(n, np.percentile(dist, 95, axis=1), "s-", alpha=0.7, label="95th percentile")
+    ax.loglog(n, [max(r.drift_mm, 1e-3) for r in result.rows], "k^--", label="drift of the objective's own optimum")
+    ax.loglog(n, median[i] * n[i] / n, color="tab:red", ls=":", lw=1.5, label="slope 1/n")
+    ax.loglog(n, median[i] * np.sqrt(n[i] / n), color="tab:green", ls=":", lw=1.5, label="slope 1/sqrt(n)")
+    count_label = "evaluations per axis (budget)" if result.method == "adaptive" else "number of samples n"
+    ax.set(xlabel=count_label, ylabel="distance to the continuous optimum (mm)",
+           title=f"APBI pick error against n, {len(result.seeds)} seeds (log-log)")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+    _sample_ticks(ax, n.astype(int))
+    return fig
+
+
 def _sample_ticks(ax, n: np.ndarray) -> None:
     """Label a log sample-count axis at a few of the counts, without minor labels."""
     from matplotlib.ticker import NullLocator

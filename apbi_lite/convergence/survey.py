@@ -113,6 +113,7 @@ class ReadingRow:
     grid_1mm: np.ndarray  # APBI on the 1 mm grid: section 5.2's "fine discretization"
     reported: np.ndarray  # what the paper reports, to compare with
     share_at_n: float | None  # share of seeds whose n-sample pick, rounded half up, is ``reported``
+    seeds: int = 0  # how many seeds ``share_at_n`` is a share of
 
     @property
     def half_up(self) -> np.ndarray:
@@ -162,7 +163,8 @@ def readings_table(task: Task | None = None, readings: Iterable[Reading] | None 
         if seeds > 0:
             picks = uniform_study(task, samples=[samples], seeds=seeds, reading=reading).rows[0].picks
             share = float(np.mean(np.all(round_half_up(picks) == target, axis=1)))
-        rows.append(ReadingRow(reading, optimum, optimum_ties(task, reading), limit, tie, grid.policy, target, share))
+        rows.append(ReadingRow(reading, optimum, optimum_ties(task, reading), limit, tie, grid.policy, target, share,
+                               seeds if share is not None else 0))
     return rows
 
 

@@ -12,9 +12,14 @@ import numpy as np
 from ..exact import sample_density
 from ..paper import REPORTED_OPTIMUM, TABLE2
 from ..readings import DEFAULT, Reading
-from ..results import Study
+from ..results import Study, share_text, wilson_interval
 from .study import _paper_rows, table2_share
 from .survey import DensityRow, GammaRow, ReadingRow, flip_margin, round_half_up, whole_mm_optimum
+
+
+def seeds_share(share: float, seeds: int) -> str:
+    """A share of ``seeds`` seeds with its 95% Wilson interval: "7.5% [6.0, 9.3]"."""
+    return share_text(share, wilson_interval(round(share * seeds), seeds))
 
 
 def _cells(values, fmt: str, ties=None) -> str:
@@ -37,7 +42,7 @@ def format_readings_table(rows: Sequence[ReadingRow], axes: Sequence[str] = ("x"
     lines = [head, sub]
     for r in rows:
         rd = r.reading
-        share = "" if r.share_at_n is None else f"{r.share_at_n:>6.1%}"
+        share = "" if r.share_at_n is None else f"{seeds_share(r.share_at_n, r.seeds):>17}"
         lines.append(
             f"{'*' if rd == default else ' '} {rd.sigma:<16} {rd.observations:<4} {rd.backup:<6} {rd.rounding:<5} | "
             + _cells(r.optimum, ">7.3f", r.optimum_tie) + "| " + _cells(r.half_up, ">3.0f", r.optimum_tie)
@@ -97,10 +102,12 @@ def format_reproducing(rows: Sequence[ReadingRow], samples: int = 300) -> str:
                          f"y {r.margin[1]:+.3f} mm from the flip;  converges to {r.converges_to.astype(int)}")
     y = rows[0].reported[1]
     lines.append(f"readings whose 1 mm grid gives y = {y:g}: {sum(r.grid_1mm[1] == y for r in rows)} of {len(rows)}")
-    shares = [r.share_at_n for r in rows if r.share_at_n is not None]
-    if shares:
+    shared = [r for r in rows if r.share_at_n is not None]
+    if shared:
+        best = max(shared, key=lambda r: r.share_at_n or 0.0)
         lines.append(f"largest share of seeds whose {samples}-sample pick is "
-                     f"({', '.join(f'{v:g}' for v in rows[0].reported)}): {max(shares):.1%}")
+                     f"({', '.join(f'{v:g}' for v in rows[0].reported)}): "
+                     f"{seeds_share(best.share_at_n or 0.0, best.seeds)} of {best.seeds} seeds")
     return "\n".join(lines)
 
 
@@ -128,13 +135,15 @@ def key_figures(result: Study, counts: Sequence[int] = (54, 300), settle_mm: flo
     last = result.rows[-1].evaluations
     lines = [f"{len(result.seeds)} seeds; optimum (closed form) "
              + ", ".join(f"{a} {v:.3f}" for a, v in zip(result.task.axes, result.optimum)) + " mm",
-             f"{'samples':>7} {'median':>7} {'p95':>6} {'<=1 mm':>7} {'<=2 mm':>7} "
-             f"{f'settled vs {last}':>15} {'= Table 2':>10}"]
+             "shares with their 95% Wilson intervals (%)",
+             f"{'samples':>7} {'median':>7} {'p95':>6} {'<=1 mm':>19} {'<=2 mm':>19} "
+             f"{f'settled vs {last}':>19} {'= Table 2':>17}"]
+    seeds = len(result.seeds)
     for n in counts:
         row = result.row(n)
-        lines.append(f"{n:>7} {row.median_error_mm:>7.2f} {row.p95_error_mm:>6.2f} {row.within(1):>7.1%} "
-                     f"{row.within(2):>7.1%} {result.settled_share(n, settle_mm):>15.1%} "
-                     f"{table2_share(result, n):>10.1%}")
+        lines.append(f"{n:>7} {row.median_error_mm:>7.2f} {row.p95_error_mm:>6.2f} {row.within_text(1):>19} "
+                     f"{row.within_text(2):>19} {seeds_share(result.settled_share(n, settle_mm), seeds):>19} "
+                     f"{seeds_share(table2_share(result, n), seeds):>17}")
     return "\n".join(lines)
 
 
@@ -160,7 +169,7 @@ def top_picks(result: Study, n: int, k: int = 3) -> str:
     picks = result.row(n).picks
     values, counts = np.unique(picks, axis=0, return_counts=True)
     order = np.argsort(-counts, kind="stable")[:k]
-    share = lambda c: f"{c / len(picks):.1%}"  # noqa: E731
+    share = lambda c: seeds_share(c / len(picks), len(picks))  # noqa: E731
     lines = [f"{n} samples, {len(picks)} seeds; most common picks: "
              + ", ".join("(" + ", ".join(f"{v:g}" for v in values[i]) + f") {share(counts[i])}" for i in order)]
     for a, name in enumerate(result.task.axes):
@@ -175,12 +184,12 @@ def spread_table(result: Study, counts: Sequence[int] | None = None) -> str:
     (5th percentile, median, 95th percentile, largest), the shares within 1 and 2 mm on
     every axis, and the median pick per axis, all in mm."""
     axes = result.task.axes
-    lines = [f"{'samples':>7} {'p5':>6} {'median':>7} {'p95':>6} {'max':>6} {'<=1 mm':>7} {'<=2 mm':>7}   median pick "
-             + " ".join(f"{a:>3}" for a in axes)]
+    lines = [f"{'samples':>7} {'p5':>6} {'median':>7} {'p95':>6} {'max':>6} {'<=1 mm (95% CI)':>19} "
+             f"{'<=2 mm (95% CI)':>19}   median pick " + " ".join(f"{a:>3}" for a in axes)]
     for row in result.rows if counts is None else [result.row(n) for n in counts]:
         d = row.distance
         lines.append(f"{row.evaluations:>7} {np.percentile(d, 5):>6.2f} {np.median(d):>7.2f} "
-                     f"{np.percentile(d, 95):>6.2f} {d.max():>6.2f} {row.within(1):>7.1%} {row.within(2):>7.1%}   "
-                     f"{'':>11} "
+                     f"{np.percentile(d, 95):>6.2f} {d.max():>6.2f} {row.within_text(1):>19} "
+                     f"{row.within_text(2):>19}   {'':>11} "
                      + " ".join(f"{v:>3g}" for v in np.median(row.picks, axis=0)))
     return "\n".join(lines)

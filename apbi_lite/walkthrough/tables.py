@@ -1,5 +1,6 @@
 """Text tables of notebooks 02-04: Table 1 with its Gaussians, the product of Gaussians
-checked three ways, the backup's growth with n, and the trace of Algorithms 1-4.
+checked three ways, the backup's growth with n, the trace of Algorithms 1-4, the fused
+sensors beside APBI's optimum, and how much the main sensor weighs on its own axis.
 """
 
 from __future__ import annotations
@@ -10,7 +11,7 @@ import numpy as np
 
 from .. import gaussian
 from ..algorithm import SensorGaussians
-from ..exact import closed_form
+from ..exact import closed_form, fusion, main_sensor_response
 from ..literal import LiteralTrace
 from ..readings import DEFAULT, Reading
 from ..task import Task
@@ -102,4 +103,28 @@ def trace_table(task: Task, trace: LiteralTrace, reading: Reading = DEFAULT, dig
             lines.append(f"  {name:<16}" + "".join(number(x) for x in row[key]))
         v_hor = row["V_hor"]
         lines.append(f"  V_hor[{h}] = {v_hor:.{digits - 1}e}" if v_hor >= 0 else f"  V_hor[{h}] = -1 (not set yet)")
+    return "\n".join(lines)
+
+
+def fusion_table(task: Task, reading: Reading = DEFAULT) -> str:
+    """Per axis, the fused sensors' mean and sd (:func:`apbi_lite.exact.fusion`), APBI's
+    continuous optimum, and how far it sits from the fused mean, in mm and in fused sds."""
+    mean, sd = fusion(task, reading)
+    optimum = closed_form(task, reading)
+    lines = [f"{'axis':<5}{'fused mean':>11}{'fused sd':>10}{'APBI optimum':>14}{'APBI - fused':>14}{'in sd':>8}"]
+    for a, m, s_, o in zip(task.axes, mean, sd, optimum):
+        lines.append(f"{a:<5}{m:>11.2f}{s_:>10.2f}{o:>14.2f}{o - m:>+14.2f}{(o - m) / s_:>+8.2f}")
+    return "\n".join(lines)
+
+
+def main_sensor_table(task: Task, readings: Sequence[Reading], names: Sequence[str] | None = None,
+                      shift: float = 1.0) -> str:
+    """Per reading, how far each axis's continuous optimum moves (mm) when the main
+    sensor's interval on that axis moves by ``shift`` mm (:func:`apbi_lite.exact.main_sensor_response`)."""
+    names = [r.label() for r in readings] if names is None else list(names)
+    width = max(len(n) for n in names) + 2
+    lines = [f"{'reading':<{width}}" + "".join(f"{a:>8}" for a in task.axes)]
+    for name, r in zip(names, readings):
+        moved = main_sensor_response(task, r, shift) * shift
+        lines.append(f"{name:<{width}}" + "".join(f"{0.0 if abs(v) < 5e-5 else v:>8.3f}" for v in moved))
     return "\n".join(lines)

@@ -15,6 +15,7 @@ from apbi_lite.convergence import plots, survey, tables  # noqa: E402
 from apbi_lite.convergence import study as convergence_study  # noqa: E402
 from apbi_lite.exact import closed_form, dense_grid  # noqa: E402
 from apbi_lite.readings import DEFAULT  # noqa: E402
+from apbi_lite.results import share_text, wilson_interval  # noqa: E402
 
 TASK = paper_task()
 
@@ -59,9 +60,10 @@ def test_key_figures_report_both_senses_of_settled():
     settled = np.mean([np.abs(solve(TASK, 54, s).as_array() - solve(TASK, 300, s).as_array()).max() <= 2
                        for s in range(30)])
     near = np.mean([np.abs(solve(TASK, 54, s).as_array() - result.optimum).max() <= 2 for s in range(30)])
-    row = text.splitlines()[2].split()
-    assert row[0] == "54"
-    assert row[4] == f"{near:.1%}" and row[5] == f"{settled:.1%}"
+    line = text.splitlines()[3]
+    assert line.split()[0] == "54"
+    shares = re.findall(r"\d+\.\d% \[[^\]]+\]", line)  # within 1 mm, within 2 mm, settled, = Table 2
+    assert shares[1:3] == [share_text(v, wilson_interval(round(30 * v), 30)) for v in (near, settled)]
 
 
 def test_drift_table_targets_are_the_closed_form_and_one_per_mm_is_the_grid():
@@ -135,7 +137,8 @@ def test_top_picks_counts_seeds_by_solving_each(small):
     picks = [tuple(solve(TASK, 300, seed).as_array()) for seed in range(25)]
     (best, count), = [max(((p, picks.count(p)) for p in set(picks)), key=lambda pc: (pc[1], [-v for v in pc[0]]))]
     lines = tables.top_picks(small, 300, k=1).splitlines()
-    assert lines[0].endswith("(" + ", ".join(f"{v:g}" for v in best) + f") {count / 25:.1%}")
+    assert lines[0].endswith("(" + ", ".join(f"{v:g}" for v in best) + ") "
+                             + share_text(count / 25, wilson_interval(count, 25)))
     y = [p[1] for p in picks]
     top_y = max(set(y), key=lambda v: (y.count(v), -v))
     assert lines[2].startswith(f"  y: {top_y:g} mm {y.count(top_y) / 25:.1%}")
@@ -149,3 +152,16 @@ def test_spread_table_rows_are_the_studys_statistics(small):
         assert cells[0] == str(n) and cells[2] == f"{row.median_error_mm:.2f}" and cells[3] == f"{row.p95_error_mm:.2f}"
         assert cells[4] == f"{row.distance.max():.2f}" and cells[5] == f"{row.within(1):.1%}"
         assert [float(v) for v in cells[-3:]] == list(np.median(row.picks, axis=0))
+
+
+def test_error_slopes_figure_draws_the_reference_slopes_through_the_median(small):
+    fig = plots.error_slopes_figure(small, anchor=54)
+    (ax,) = fig.axes
+    assert ax.get_xscale() == ax.get_yscale() == "log"
+    lines = {line.get_label(): line for line in ax.get_lines()}
+    n = np.array([r.evaluations for r in small.rows], dtype=float)
+    median = np.array([np.median(r.distance) for r in small.rows])
+    at = int(np.flatnonzero(n == 54)[0])
+    np.testing.assert_allclose(lines["slope 1/n"].get_ydata() * n, median[at] * 54)
+    np.testing.assert_allclose(lines["slope 1/sqrt(n)"].get_ydata() * np.sqrt(n), median[at] * np.sqrt(54))
+    matplotlib.pyplot.close(fig)

@@ -16,6 +16,7 @@ from apbi_lite.convergence import survey, tables
 from apbi_lite.errors import InputError
 from apbi_lite.exact import closed_form, dense_grid, grid_samples
 from apbi_lite.readings import DEFAULT, OPTIONS, Reading
+from apbi_lite.results import share_text, wilson_interval
 from apbi_lite.sampling import uniform_samples
 from apbi_lite.walkthrough import tables as walkthrough_tables
 
@@ -247,7 +248,8 @@ def test_format_reproducing_lists_exactly_the_reproducing_readings():
                          f"of {len(rows)}")
     shared = survey.readings_table(TASK, [DEFAULT], seeds=20, samples=300)
     last = tables.format_reproducing(shared).splitlines()[-1]
-    assert last.endswith(f"300-sample pick is (37, 43, 40): {shared[0].share_at_n:.1%}")
+    k = round(20 * shared[0].share_at_n)
+    assert last.endswith(f"300-sample pick is (37, 43, 40): {share_text(k / 20, wilson_interval(k, 20))} of 20 seeds")
 
 
 def test_compare_rows_sees_a_change_and_no_change():

@@ -238,3 +238,23 @@ def test_trace_agreement_measures_the_literal_against_the_vectorised_code():
     off = [v.copy() for v in per_observer]
     off[1][2] *= 1.01  # observer 3's V on y, one per cent off
     assert curves.trace_agreement(TASK, trace, off) == pytest.approx(0.01, rel=1e-6)
+
+
+def test_fusion_table_rows_are_the_fused_sensors_and_apbis_offset():
+    from apbi_lite.exact import closed_form, fusion
+    from apbi_lite.walkthrough.tables import fusion_table
+
+    mean, sd = fusion(paper_task())
+    optimum = closed_form(paper_task())
+    rows = [line.split() for line in fusion_table(paper_task()).splitlines()[1:]]
+    for row, m, s, o in zip(rows, mean, sd, optimum):
+        assert [float(v) for v in row[1:]] == pytest.approx([m, s, o, o - m, (o - m) / s], abs=0.006)
+
+
+def test_main_sensor_table_shows_no_weight_on_x_and_y_by_default():
+    from apbi_lite.readings import DEFAULT
+    from apbi_lite.walkthrough.tables import main_sensor_table
+
+    default, mean = main_sensor_table(paper_task(), [DEFAULT, DEFAULT.with_(backup="mean")], ["d", "m"]).splitlines()[1:]
+    assert default.split()[1:3] == ["0.000", "0.000"] and float(default.split()[3]) > 0.5
+    assert all(float(v) > 0.1 for v in mean.split()[1:])
