@@ -255,6 +255,7 @@ def test_main_sensor_table_shows_no_weight_on_x_and_y_by_default():
     from apbi_lite.readings import DEFAULT
     from apbi_lite.walkthrough.tables import main_sensor_table
 
-    default, mean = main_sensor_table(paper_task(), [DEFAULT, DEFAULT.with_(backup="mean")], ["d", "m"]).splitlines()[1:]
+    text = main_sensor_table(paper_task(), [DEFAULT, DEFAULT.with_(backup="mean")], ["d", "m"])
+    default, mean = text.splitlines()[1:]
     assert default.split()[1:3] == ["0.000", "0.000"] and float(default.split()[3]) > 0.5
     assert all(float(v) > 0.1 for v in mean.split()[1:])
