@@ -89,6 +89,25 @@ def format_horizon_orders(rows: Sequence[tuple[tuple[str, ...], np.ndarray]], ax
     return "\n".join(lines)
 
 
+def format_variations_table(rows: Sequence[ReadingRow], default: Reading = DEFAULT,
+                            axes: Sequence[str] = ("x", "y", "z"), samples: int = 300) -> str:
+    """Rows of readings that each change one option of ``default``: the option changed,
+    then the columns of :func:`format_readings_table` without the margins."""
+    k = len(axes)
+    lines = [f"  {'changed from the default':<28}| {'optimum, closed form':<{8 * k}}| {'half up':<{4 * k}} "
+             f"{'=paper':<6}| {'converges':<{4 * k}}| {'1 mm grid':<{4 * k}}| {samples} samples =paper",
+             f"  {'':<28}| " + "".join(f"{a:>7} " for a in axes) + "| " + "".join(f"{a:>3} " for a in axes)
+             + f" {'':<6}| " + "".join(f"{a:>3} " for a in axes) + "| " + "".join(f"{a:>3} " for a in axes) + "|"]
+    for r in rows:
+        changed = [f"{name}={value}" for name, value in r.reading.to_dict().items() if getattr(default, name) != value]
+        share = "" if r.share_at_n is None else seeds_share(r.share_at_n, r.seeds)
+        lines.append(f"{'*' if r.reading == default else ' '} {', '.join(changed) or '(none)':<28}| "
+                     + _cells(r.optimum, ">7.3f", r.optimum_tie) + "| " + _cells(r.half_up, ">3.0f", r.optimum_tie)
+                     + f" {'yes' if r.reproduces else 'no':<6}| " + _cells(r.converges_to, ">3.0f", r.tie) + "| "
+                     + _cells(r.grid_1mm, ">3.0f") + f"| {share}".rstrip())
+    return "\n".join(lines)
+
+
 def format_reproducing(rows: Sequence[ReadingRow], samples: int = 300) -> str:
     """The readings whose optimum rounds half up to the reported one, each with its
     margins on x and y and where its picks converge; then how many readings' 1 mm grid

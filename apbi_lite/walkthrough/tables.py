@@ -79,20 +79,24 @@ def backup_table(task: Task, rows: Sequence[BackupRow], axis: str = "x", reading
     return "\n".join(lines)
 
 
-def trace_table(task: Task, trace: LiteralTrace, reading: Reading = DEFAULT, digits: int = 4) -> str:
+def trace_table(task: Task, trace: LiteralTrace, reading: Reading = DEFAULT, digits: int = 4,
+                axes: Sequence[str] | None = None, floor: float = 1e-300) -> str:
     """What :func:`apbi_lite.literal.apbi_literal` did, call by call of PBViteration, in the
     order of Algorithm 1 (observation outside, horizon inside): alpha' (Algorithm 4),
     alpha = R + gamma alpha' (Algorithm 3), b and V = b alpha (Algorithm 2) for every sample,
-    and V_hor[h] after the call (lines 8-10)."""
+    and V_hor[h] after the call (lines 8-10). ``axes`` keeps only those axes' calls;
+    nonzero values below ``floor`` print as "<floor" (near the subnormal range, below
+    2.2e-308, the last digits are platform noise; far above it they are still noise to a reader)."""
     width = digits + 8
 
     def number(x: float) -> str:
-        # near the subnormal range (below 2.2e-308) the last digits are platform noise: say so instead
-        return f"{x:>{width}.{digits - 1}e}" if x == 0 or abs(x) >= 1e-300 else f"{'<1e-300':>{width}}"
+        return f"{x:>{width}.{digits - 1}e}" if x == 0 or abs(x) >= floor else f"{f'<{floor:.0e}':>{width}}"
 
     label = "sum_o V" if reading.observations == "sum" else "max_o V"
     lines = []
     for row in trace.rows:
+        if axes is not None and row["axis"] not in axes:
+            continue
         h, o, axis = row["h"], row["o"], row["axis"]
         a = task.axes.index(axis)
         nxt = f"from h={h - 1} ({task.axes[a + 1]})" if h > 1 else "(last horizon: nothing after it)"
@@ -118,13 +122,14 @@ def fusion_table(task: Task, reading: Reading = DEFAULT) -> str:
 
 
 def main_sensor_table(task: Task, readings: Sequence[Reading], names: Sequence[str] | None = None,
-                      shift: float = 1.0) -> str:
-    """Per reading, how far each axis's continuous optimum moves (mm) when the main
-    sensor's interval on that axis moves by ``shift`` mm (:func:`apbi_lite.exact.main_sensor_response`)."""
+                      shift: float = 1.0, density: float | None = None) -> str:
+    """Per reading, how far each axis's optimum moves (mm) when the main sensor's interval
+    on that axis moves by ``shift`` mm (:func:`apbi_lite.exact.main_sensor_response`), in
+    the dense limit or at ``density`` samples per mm."""
     names = [r.label() for r in readings] if names is None else list(names)
     width = max(len(n) for n in names) + 2
     lines = [f"{'reading':<{width}}" + "".join(f"{a:>8}" for a in task.axes)]
     for name, r in zip(names, readings):
-        moved = main_sensor_response(task, r, shift) * shift
+        moved = main_sensor_response(task, r, shift, density) * shift
         lines.append(f"{name:<{width}}" + "".join(f"{0.0 if abs(v) < 5e-5 else v:>8.3f}" for v in moved))
     return "\n".join(lines)

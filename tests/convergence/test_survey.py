@@ -258,3 +258,13 @@ def test_compare_rows_sees_a_change_and_no_change():
     other = survey.readings_table(TASK, [DEFAULT.with_(backup="mean")], seeds=0)
     largest, changed = survey.compare_rows(rows, other)
     assert changed and largest == pytest.approx(np.abs(rows[0].optimum - other[0].optimum).max())
+
+
+def test_variations_table_names_the_changed_option_and_its_closed_form():
+    rows = survey.readings_table(TASK, [DEFAULT] + DEFAULT.variations(), seeds=0)
+    lines = tables.format_variations_table(rows).splitlines()[2:]
+    assert lines[0].startswith("* (none)") and len(lines) == 1 + len(DEFAULT.variations())
+    for line, reading in zip(lines[1:], DEFAULT.variations()):
+        (changed,) = [f"{k}={v}" for k, v in reading.to_dict().items() if getattr(DEFAULT, k) != v]
+        assert line.split()[0] == changed
+        assert [float(v) for v in line.split("|")[1].split()] == pytest.approx(closed_form(TASK, reading), abs=6e-4)
