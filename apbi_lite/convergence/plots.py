@@ -35,12 +35,12 @@ def convergence_figure(result: Study):
     count_label = "evaluations per axis (budget)" if result.method == "adaptive" else "number of samples n"
     left.set(xlabel=count_label, ylabel="distance to the continuous optimum (mm)",
              title=f"APBI pick error, {len(result.seeds)} seeds", xscale="log")
-    left.legend()
+    left.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.18), frameon=False)  # off the data
     for mm, style in ((1, "o-"), (2, "s-")):
         right.plot(n, [100 * r.within(mm) for r in result.rows], style, label=f"every axis within {mm} mm")
     right.set(xlabel=count_label, ylabel="share of seeds (%)", ylim=(0, 100), xscale="log",
               title="How often the pick is close")
-    right.legend()
+    right.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.18), frameon=False)
     for ax in (left, right):
         _sample_ticks(ax, n)
     return fig
@@ -109,7 +109,7 @@ def density_figure(curve: DensityCurve):
                       fontsize=8, color="tab:red")
     left.set(xlabel="sample density (samples per mm; labels: samples on 0..150 mm)", ylabel=f"{axis} optimum (mm)",
              title=f"{axis} moves with the sample density (summed backup)")
-    left.legend(fontsize=8, loc="lower right")
+    left.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.2), frameon=False)  # off the data
 
     for profile, style in zip(curve.profiles, ("-", "--")):
         line, = right.plot(profile.u, profile.value, style,
@@ -118,7 +118,7 @@ def density_figure(curve: DensityCurve):
     right.axvline(curve.flip, color="tab:red", ls=":", lw=1.5)
     right.set(xlabel=f"{axis} (mm)", ylabel="objective / its maximum", title=f"The {axis} objective near its peak",
               ylim=(0, 1.08))
-    right.legend(fontsize=8, loc="lower center")
+    right.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.2), frameon=False)
     return fig
 
 
@@ -138,12 +138,16 @@ def picks_figure(result: Study):
                         alpha=0.25, label="5-95% of seeds")
         ax.plot(n, np.median(picks[:, :, a], axis=1), "o-", ms=3, label="median pick")
         ax.plot(n, targets[:, a], "k-", lw=1, label="objective's own optimum")
-        ax.axhline(result.optimum[a], color="k", ls="--", lw=1, label=f"dense limit {result.optimum[a]:.2f}")
-        ax.plot(paper_n, [TABLE2[v][a] for v in paper_n], "rx", label="Table 2 (paper)")
-        ax.set(xscale="log", xlabel="number of samples n", ylabel=f"{name} pick (mm)", title=f"{name}",
-               ylim=(result.optimum[a] - 6, result.optimum[a] + 6))
+        ax.axhline(result.optimum[a], color="k", ls="--", lw=1, label="dense limit (closed form)")
+        paper = [TABLE2[v][a] for v in paper_n]
+        ax.plot(paper_n, paper, "rx", label="Table 2 (paper)")
+        ax.set(xscale="log", xlabel="number of samples n", ylabel=f"{name} pick (mm)",
+               title=f"{name} (dense limit {result.optimum[a]:.2f} mm)",  # the paper's points stay inside:
+               ylim=(min([result.optimum[a] - 6, *(p - 1 for p in paper)]),
+                     max([result.optimum[a] + 6, *(p + 1 for p in paper)])))
         _sample_ticks(ax, n)
-    np.atleast_1d(panels)[0].legend(fontsize=7, loc="lower right")
+    fig.legend(*np.atleast_1d(panels)[0].get_legend_handles_labels(), loc="outside lower center", ncol=5,
+               fontsize=8, frameon=False)  # below the panels, off the data
     fig.suptitle(f"Where the picks go as n grows ({len(result.seeds)} seeds)")
     return fig
 
