@@ -31,13 +31,14 @@ def _cells(values, fmt: str, ties=None) -> str:
 def format_readings_table(rows: Sequence[ReadingRow], axes: Sequence[str] = ("x", "y", "z"),
                           default: Reading = DEFAULT, samples: int = 300) -> str:
     """The rows as fixed-width text: ``*`` marks the default reading, ``~`` a tie (the
-    value shown is the lower, or the first observer's)."""
+    value shown is the lower, or the first observer's). The margins from the rounding
+    flip are left to :func:`format_reproducing`, for the readings where they matter."""
     k = len(axes)
     head = (f"  {'sigma':<16} {'obs':<4} {'backup':<6} {'round':<5} | {'optimum, closed form':<{8 * k}}| "
-            f"{'half up':<{4 * k}} {'=paper':<6}| {'margin from k+0.5':<{7 * k}}| "
+            f"{'half up':<{4 * k}} {'=paper':<6}| "
             f"{'converges':<{4 * k}}| {'1 mm grid':<{4 * k}}| {samples} samples")
     sub = (f"  {'':<16} {'':<4} {'':<6} {'':<5} | " + "".join(f"{a:>7} " for a in axes) + "| "
-           + "".join(f"{a:>3} " for a in axes) + f" {'':<6}| " + "".join(f"{a:>6} " for a in axes) + "| "
+           + "".join(f"{a:>3} " for a in axes) + f" {'':<6}| "
            + "".join(f"{a:>3} " for a in axes) + "| " + "".join(f"{a:>3} " for a in axes) + "| =paper")
     lines = [head, sub]
     for r in rows:
@@ -46,7 +47,7 @@ def format_readings_table(rows: Sequence[ReadingRow], axes: Sequence[str] = ("x"
         lines.append(
             f"{'*' if rd == default else ' '} {rd.sigma:<16} {rd.observations:<4} {rd.backup:<6} {rd.rounding:<5} | "
             + _cells(r.optimum, ">7.3f", r.optimum_tie) + "| " + _cells(r.half_up, ">3.0f", r.optimum_tie)
-            + f" {'yes' if r.reproduces else 'no':<6}| " + _cells(r.margin, ">+6.3f") + "| "
+            + f" {'yes' if r.reproduces else 'no':<6}| "
             + _cells(r.converges_to, ">3.0f", r.tie) + "| " + _cells(r.grid_1mm, ">3.0f") + f"| {share}".rstrip())
     return "\n".join(lines)
 
@@ -92,7 +93,7 @@ def format_horizon_orders(rows: Sequence[tuple[tuple[str, ...], np.ndarray]], ax
 def format_variations_table(rows: Sequence[ReadingRow], default: Reading = DEFAULT,
                             axes: Sequence[str] = ("x", "y", "z"), samples: int = 300) -> str:
     """Rows of readings that each change one option of ``default``: the option changed,
-    then the columns of :func:`format_readings_table` without the margins."""
+    then the columns of :func:`format_readings_table`."""
     k = len(axes)
     lines = [f"  {'changed from the default':<28}| {'optimum, closed form':<{8 * k}}| {'half up':<{4 * k}} "
              f"{'=paper':<6}| {'converges':<{4 * k}}| {'1 mm grid':<{4 * k}}| {samples} samples =paper",
