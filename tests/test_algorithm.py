@@ -138,3 +138,10 @@ def test_sensors_that_all_agree_give_their_midpoint(iv, observers, reading):
     same = {a: iv for a in "xyz"}
     task = task_from_dict({"range": {a: [0, 150] for a in "xyz"}, "main": same, "observers": [same] * observers})
     np.testing.assert_allclose(solve(task, method="closed-form", reading=reading).as_array(), sum(iv) / 2, atol=1e-7)
+
+
+def test_an_unknown_later_option_is_one_named_error():
+    from apbi_lite.errors import InputError
+
+    with pytest.raises(InputError, match="reading.reward_term: unknown option 'twice'"):
+        Reading(reward_term="twice")

@@ -141,6 +141,8 @@ def test_bad_task_file(tmp_path, case):
     (["solve", "--method", "dense", "--step", "0"], "step: must be a positive number"),
     (["solve", "--method", "dense", "--step", "nan"], "step: must be a positive number"),
     (["solve", "--sigma", "2sd"], "--sigma: invalid choice"),
+    (["solve", "--next-value", "both"], "--next-value: invalid choice: 'both'"),
+    (["study", "--horizon-reset", "maybe"], "--horizon-reset: invalid choice"),
     (["solve", "missing.json"], "missing.json: no such file"),
     (["study", "--samples", "20,x"], "--samples: must be whole numbers"),
     (["study", "--samples", "20,0"], "samples: must be at least 1"),
@@ -197,3 +199,17 @@ def test_solve_fusion_text_and_json_by_hand():
         assert c["apbi_minus_fusion_sd"][a] == pytest.approx(c["apbi_minus_fusion_mm"][a] / c["fused_sd_mm"][a])
     text = run("solve", "--method", "fusion").stdout
     assert "Bayesian answer" in text and f"{out['policy']['x']:8.3f} mm" in text and "sd)" in text
+
+
+@pytest.mark.parametrize("flags, drifts", [(["--backup", "riemann"], False), (["--reward-term", "per-sample"], False),
+                                           (["--next-value", "shared"], True), (["--horizon-reset", "no"], True)])
+def test_study_honours_the_later_readings(flags, drifts):
+    """The riemann backup and the per-sample reward make the objective independent of n:
+    no drift; the others keep the summed backup's drift."""
+    records = json.loads(run("study", "--seeds", 20, "--samples", "54,300", *flags, "--json").stdout)
+    assert all((r["drift_mm"] > 0.1) == drifts for r in records)
+    reading = solve().reading.with_(**{flags[0][2:].replace("-", "_"): flags[1]})
+    picks = [solve(n_samples=300, seed=s, reading=reading).as_array() for s in range(20)]
+    optimum = solve(method="closed-form", reading=reading).as_array()
+    within = np.mean([np.all(np.abs(p - optimum) <= 1 + 1e-9) for p in picks])
+    assert records[1]["within_1mm"] == pytest.approx(within)
