@@ -211,8 +211,8 @@ def check_share_within(answer: Callable[[np.ndarray, np.ndarray, float], float])
         return []
 
     return run_check("share within 2 mm", compare,
-                     f"matches the study: {result.row(54).within(2.0):.1%} of 1000 seeds are within 2 mm on every "
-                     f"axis at 54 samples, {result.row(300).within(2.0):.1%} at 300")
+                     f"matches the study: {result.row(54).within_text(2.0)} of 1000 seeds are within 2 mm on "
+                     f"every axis at 54 samples, {result.row(300).within_text(2.0)} at 300")
 
 
 # --- Notebook 05, exercise 2: a sample within 1 mm of the optimum --------------------
