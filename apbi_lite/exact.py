@@ -18,7 +18,10 @@ as candidates), the best one found is the global maximum on the interval.
 With the summed backup (the default reading) the objective depends on the sample
 density rho: V(u) = sum_o b_o(u) (R(u) + gamma rho c_o). ``density=None`` is the limit
 rho -> infinity, the point the sampled algorithm converges to as its samples grow dense:
-there the reward term vanishes against the backup on every axis that has a next one.
+there the reward term vanishes against the backup on every axis that has a next one, so
+the main sensor's reading on such an axis has no weight on it (:func:`main_sensor_response`).
+The riemann backup (an integral) and the per-sample reward term (n R) keep the two terms
+in proportion as n grows; :func:`fusion` is the Bayesian answer to hold APBI's against.
 """
 
 from __future__ import annotations
