@@ -94,7 +94,7 @@ def test_y_direction_rejects_other_words():
 
 def test_share_within_reference_passes():
     fb = exercises.check_share_within(lambda p, o, mm: np.mean(np.all(np.abs(p - o) <= mm, axis=1)))
-    assert fb.passed and "38.5% of 1000 seeds" in fb.messages[0]
+    assert fb.passed and "38.5% [35.5, 41.6] of 1000 seeds" in fb.messages[0]
 
 
 @pytest.mark.parametrize("wrong, says", [
