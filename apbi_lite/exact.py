@@ -130,18 +130,19 @@ def _term_weights(reward: np.ndarray, backup_: np.ndarray, reading: Reading, n_a
     At a finite density the reward counts once, or n_axis times (``reward_term=
     "per-sample"``). In the limit (``n_axis=None``: n samples per axis, n -> infinity)
     each term grows like a power of n (the per-sample reward and the summed backup like
-    n, the others not at all); only the fastest-growing terms keep a weight, taken per n
-    (the summed backup then counts 1 / width_next per sample: its density's share of n).
+    n, the others not at all) and only the fastest-growing terms keep a weight. The
+    summed backup then stays per unit density (its coefficient c_o); beside it the
+    per-sample reward, n R = rho width_next R, counts width_next times.
     """
     per_sample = reading.reward_term == "per-sample"
     if n_axis is not None:
         return reward * (n_axis if per_sample else 1.0), backup_
     summed = reading.backup == "sum"
-    backup_per_n = backup_ / width_next if summed else backup_
     grows = {"reward": 1 if per_sample else 0, "backup": (1 if summed else 0) if np.any(backup_ > 0) else -1}
     top = max(grows.values())
-    return (reward if grows["reward"] == top else np.zeros_like(reward),
-            backup_per_n if grows["backup"] == top else np.zeros_like(backup_))
+    reward_scale = width_next if per_sample and summed else 1.0
+    return (reward * reward_scale if grows["reward"] == top else np.zeros_like(reward),
+            backup_ if grows["backup"] == top else np.zeros_like(backup_))
 
 
 def axis_objectives(task: Task, reading: Reading = DEFAULT,
