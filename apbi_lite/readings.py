@@ -64,7 +64,7 @@ class Reading:
         multiplies the sum by the sample spacing (the width of the next axis's sampling
         interval, h_min of Definition 1 under shared sets, over n): an estimate of the
         integral of R Z, so the objective no longer moves with n, and b R (mm^-2) and
-        b alpha' (mm^-2 too, where a bare sum gives mm^-3 per sample) share units.
+        b alpha' (mm^-2 too, where b times a bare sum of R Z is mm^-3) share units.
     rounding:
         Section 5.2: "the smallest unit is 1mm"; Table 2's outputs are whole
         millimetres. ``"1mm"`` rounds every drawn sample half up to a whole millimetre;
