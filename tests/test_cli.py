@@ -141,6 +141,8 @@ def test_bad_task_file(tmp_path, case):
     (["solve", "--method", "dense", "--step", "0"], "step: must be a positive number"),
     (["solve", "--method", "dense", "--step", "nan"], "step: must be a positive number"),
     (["solve", "--sigma", "2sd"], "--sigma: invalid choice"),
+    (["solve", "--next-value", "both"], "--next-value: invalid choice: 'both'"),
+    (["study", "--horizon-reset", "maybe"], "--horizon-reset: invalid choice"),
     (["solve", "missing.json"], "missing.json: no such file"),
     (["study", "--samples", "20,x"], "--samples: must be whole numbers"),
     (["study", "--samples", "20,0"], "samples: must be at least 1"),
@@ -167,3 +169,47 @@ def test_a_failed_plot_leaves_no_file(tmp_path):
     bad.write_text(_task_with(gamma=2))
     assert run("study", bad, "--plot", target).returncode == 2
     assert list(tmp_path.iterdir()) == [bad]
+
+
+def test_new_reading_flags_reach_the_solver():
+    flags = ["--next-value", "shared", "--reward-term", "per-sample", "--horizon-reset", "no", "--backup", "riemann"]
+    out = json.loads(run("solve", "--samples", 54, *flags, "--json").stdout)
+    reading = solve().reading.with_(next_value="shared", reward_term="per-sample", horizon_reset="no",
+                                    backup="riemann")
+    assert out["reading"] == reading.to_dict()
+    assert out["policy"] == solve(n_samples=54, reading=reading).policy
+    help_text = run("solve", "--help").stdout
+    assert all(flag in help_text for flag in flags[::2])
+
+
+def test_solve_fusion_text_and_json_by_hand():
+    """x under the 2-sigma rule: midpoints 39.5, 36.5, 39, 37 with sd 9/4, 7/4, 16/4, 10/4."""
+    from fractions import Fraction as F
+
+    means, sds = [F(79, 2), F(73, 2), F(39), F(37)], [F(9, 4), F(7, 4), F(4), F(10, 4)]
+    precision = [1 / s**2 for s in sds]
+    fused_x = sum(m * p for m, p in zip(means, precision)) / sum(precision)
+    out = json.loads(run("solve", "--method", "fusion", "--json").stdout)
+    assert out["method"] == "fusion" and out["policy"]["x"] == pytest.approx(float(fused_x), rel=1e-13)
+    c = out["comparison"]
+    assert c["fused_sd_mm"]["x"] == pytest.approx(float(sum(precision)) ** -0.5, rel=1e-13)
+    optimum = solve(method="closed-form").policy
+    for a in "xyz":
+        assert c["apbi_minus_fusion_mm"][a] == pytest.approx(optimum[a] - out["policy"][a], abs=1e-12)
+        assert c["apbi_minus_fusion_sd"][a] == pytest.approx(c["apbi_minus_fusion_mm"][a] / c["fused_sd_mm"][a])
+    text = run("solve", "--method", "fusion").stdout
+    assert "Bayesian answer" in text and f"{out['policy']['x']:8.3f} mm" in text and "sd)" in text
+
+
+@pytest.mark.parametrize("flags, drifts", [(["--backup", "riemann"], False), (["--reward-term", "per-sample"], False),
+                                           (["--next-value", "shared"], True), (["--horizon-reset", "no"], True)])
+def test_study_honours_the_later_readings(flags, drifts):
+    """The riemann backup and the per-sample reward make the objective independent of n:
+    no drift; the others keep the summed backup's drift."""
+    records = json.loads(run("study", "--seeds", 20, "--samples", "54,300", *flags, "--json").stdout)
+    assert all((r["drift_mm"] > 0.1) == drifts for r in records)
+    reading = solve().reading.with_(**{flags[0][2:].replace("-", "_"): flags[1]})
+    picks = [solve(n_samples=300, seed=s, reading=reading).as_array() for s in range(20)]
+    optimum = solve(method="closed-form", reading=reading).as_array()
+    within = np.mean([np.all(np.abs(p - optimum) <= 1 + 1e-9) for p in picks])
+    assert records[1]["within_1mm"] == pytest.approx(within)

@@ -16,6 +16,7 @@ from apbi_lite.convergence import survey, tables
 from apbi_lite.errors import InputError
 from apbi_lite.exact import closed_form, dense_grid, grid_samples
 from apbi_lite.readings import DEFAULT, OPTIONS, Reading
+from apbi_lite.results import share_text, wilson_interval
 from apbi_lite.sampling import uniform_samples
 from apbi_lite.walkthrough import tables as walkthrough_tables
 
@@ -247,7 +248,8 @@ def test_format_reproducing_lists_exactly_the_reproducing_readings():
                          f"of {len(rows)}")
     shared = survey.readings_table(TASK, [DEFAULT], seeds=20, samples=300)
     last = tables.format_reproducing(shared).splitlines()[-1]
-    assert last.endswith(f"300-sample pick is (37, 43, 40): {shared[0].share_at_n:.1%}")
+    k = round(20 * shared[0].share_at_n)
+    assert last.endswith(f"300-sample pick is (37, 43, 40): {share_text(k / 20, wilson_interval(k, 20))} of 20 seeds")
 
 
 def test_compare_rows_sees_a_change_and_no_change():
@@ -256,3 +258,13 @@ def test_compare_rows_sees_a_change_and_no_change():
     other = survey.readings_table(TASK, [DEFAULT.with_(backup="mean")], seeds=0)
     largest, changed = survey.compare_rows(rows, other)
     assert changed and largest == pytest.approx(np.abs(rows[0].optimum - other[0].optimum).max())
+
+
+def test_variations_table_names_the_changed_option_and_its_closed_form():
+    rows = survey.readings_table(TASK, [DEFAULT] + DEFAULT.variations(), seeds=0)
+    lines = tables.format_variations_table(rows).splitlines()[2:]
+    assert lines[0].startswith("* (none)") and len(lines) == 1 + len(DEFAULT.variations())
+    for line, reading in zip(lines[1:], DEFAULT.variations()):
+        (changed,) = [f"{k}={v}" for k, v in reading.to_dict().items() if getattr(DEFAULT, k) != v]
+        assert line.split()[0] == changed
+        assert [float(v) for v in line.split("|")[1].split()] == pytest.approx(closed_form(TASK, reading), abs=6e-4)
