@@ -313,9 +313,15 @@ def value_gap(exact: np.ndarray, approx: np.ndarray, beliefs: np.ndarray) -> np.
 
 def point_backup(model: DiscretePOMDP, alphas: np.ndarray,
                  beliefs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """One PBVI backup: for each belief b only the best backed-up vector at b, built by
-    choosing, per action and observation, the next vector best at b. At most one vector
-    per belief (duplicates removed), with its root action."""
+    """One PBVI backup (Pineau et al. 2003): for each belief b only the best backed-up
+    vector at b, built by choosing, per action a and observation o, the old vector best
+    at the successor belief b^a_o (not at b), then the action whose vector is best at b.
+    At most one vector per belief (duplicates removed), with its root action.
+
+    The choice is made on the projections g[a, o, i] (:func:`_projections`): since
+    g[a, o, i] . b = gamma Pr(o | a, b) alpha_i . b^a_o, the vector that maximises the
+    left side is the one best at b^a_o whenever Pr(o | a, b) > 0 (and when it is 0 the
+    choice does not change the value at b)."""
     beliefs = model.check_beliefs(beliefs, "beliefs").reshape(-1, len(model.states))
     g = _projections(model, np.asarray(alphas, dtype=float))
     choice = np.einsum("aois,ns->naoi", g, beliefs).argmax(axis=-1)  # (n, a, o)
@@ -370,6 +376,28 @@ def require_two_states(model: DiscretePOMDP) -> None:
     """The primer's figures and tables draw beliefs as one number, b(s_0): two states."""
     if len(model.states) != 2:
         raise InputError("model", f"these plots draw two states, not {len(model.states)}")
+
+
+def belief_set_density(beliefs: np.ndarray) -> float:
+    """epsilon_B of PBVI's error bound for a two-state model: the largest L1 distance
+    from any belief of the simplex to the nearest belief of ``beliefs``,
+    max_{b'} min_{b in B} ||b - b'||_1. With beliefs (p, 1 - p) the L1 distance is
+    2 |p - p'|, so it is the widest gap between consecutive p's (the farthest belief sits
+    mid-gap) or twice the distance from an end of [0, 1] to the nearest p."""
+    array = np.asarray(beliefs, dtype=float)
+    if array.ndim != 2 or array.shape[1] != 2:
+        raise InputError("beliefs", f"shape {array.shape}, expected (n, 2): the density is computed for two states")
+    p = np.sort(array[:, 0])
+    return float(max(2 * p[0], 2 * (1 - p[-1]), np.diff(p).max(initial=0.0)))
+
+
+def pbvi_error_bound(model: DiscretePOMDP, beliefs: np.ndarray) -> float:
+    """PBVI's error bound (Pineau, Gordon & Thrun 2003, Theorem 1): for any horizon,
+    ||V^B - V*||_inf <= (R_max - R_min) epsilon_B / (1 - gamma)^2, with epsilon_B the
+    density of the belief set (:func:`belief_set_density`). Infinite for gamma = 1."""
+    require_two_states(model)
+    spread = float(model.R.max() - model.R.min())
+    return spread * belief_set_density(beliefs) / (1 - model.gamma) ** 2 if model.gamma < 1 else float("inf")
 
 
 def uniform_belief(model: DiscretePOMDP) -> np.ndarray:

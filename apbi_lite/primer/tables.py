@@ -9,9 +9,11 @@ import numpy as np
 
 from .pomdp import (
     DiscretePOMDP,
+    belief_set_density,
     exact_value_iteration,
     expand_beliefs,
     pbvi,
+    pbvi_error_bound,
     policy_tree_count,
     require_two_states,
     two_state_beliefs,
@@ -72,16 +74,21 @@ def horizon_table(model: DiscretePOMDP, steps: list[tuple[np.ndarray, np.ndarray
 def pbvi_grid_table(model: DiscretePOMDP, horizon: int, sizes: list[int]) -> str:
     """PBVI on ``n`` evenly spaced beliefs, for each n of ``sizes``, against exact value
     iteration: vectors kept, the gap (exact minus PBVI) at the centre and the largest
-    on [0, 1], and whether PBVI is ever above the exact value."""
+    on [0, 1], the set's density epsilon_B and PBVI's error bound for it
+    (:func:`~apbi_lite.primer.pomdp.pbvi_error_bound`), and whether PBVI is ever above
+    the exact value."""
     require_two_states(model)
     b0, everywhere = uniform_belief(model), two_state_beliefs(np.linspace(0, 1, TABLE_GRID_POINTS))
     exact = exact_value_iteration(model, horizon)
     lines = [f"horizon {horizon}: exact value at {belief_text(b0)} = {value(exact, b0):.4f}",
-             f" |B|  vectors  gap at {belief_text(b0)}  largest gap on [0, 1]  PBVI above exact anywhere?"]
+             f" |B|  vectors  gap at {belief_text(b0)}  largest gap on [0, 1]  eps_B  bound  "
+             "PBVI above exact anywhere?"]
     for n in sizes:
-        approx = pbvi(model, two_state_beliefs(np.linspace(0, 1, n)), horizon)
+        points = two_state_beliefs(np.linspace(0, 1, n))
+        approx = pbvi(model, points, horizon)
         gaps = value_gap(exact, approx, everywhere)
         lines.append(f"{n:4d}  {len(approx):7d}  {value_gap(exact, approx, b0):17.4f}  {gaps.max():21.4f}"
+                     f"  {belief_set_density(points):5.3f}  {pbvi_error_bound(model, points):5.0f}"
                      f"  {'yes' if gaps.min() < 0 else 'no'}")
     return "\n".join(lines)
 
@@ -89,17 +96,19 @@ def pbvi_grid_table(model: DiscretePOMDP, horizon: int, sizes: list[int]) -> str
 def pbvi_expansion_table(model: DiscretePOMDP, horizon: int, rounds: int) -> str:
     """PBVI on the beliefs that 0 .. ``rounds`` rounds of
     :func:`apbi_lite.primer.pomdp.expand_beliefs` reach from the centre: the set's size, the
-    value and gap at the centre, the largest gap on [0, 1], and the points."""
+    value and gap at the centre, the largest gap on [0, 1], the set's density epsilon_B
+    and PBVI's error bound for it, and the points."""
     require_two_states(model)
     b0, everywhere = uniform_belief(model), two_state_beliefs(np.linspace(0, 1, TABLE_GRID_POINTS))
     exact = exact_value_iteration(model, horizon)
-    lines = [f"rounds  |B|  V_{horizon} at {belief_text(b0)}  gap there  largest gap on [0, 1]"
+    lines = [f"rounds  |B|  V_{horizon} at {belief_text(b0)}  gap there  largest gap on [0, 1]  eps_B  bound"
              f"   b({model.states[0]}) of the points"]
     for k in range(rounds + 1):
         points = expand_beliefs(model, b0, k)
         approx = pbvi(model, points, horizon)
         lines.append(f"{k:6d}  {len(points):3d}  {value(approx, b0):17.4f}  {value_gap(exact, approx, b0):9.4f}"
                      f"  {value_gap(exact, approx, everywhere).max():21.4f}"
+                     f"  {belief_set_density(points):5.3f}  {pbvi_error_bound(model, points):5.0f}"
                      f"   {np.array2string(points[:, 0], precision=3)}")
     return "\n".join(lines)
 

@@ -42,6 +42,7 @@ from apbi_lite.exercises import check_belief_update
 from apbi_lite.primer import plots, tables
 from apbi_lite.primer.pomdp import (
     DiscretePOMDP,
+    belief_set_density,
     belief_update,
     exact_backup,
     exact_horizons,
@@ -51,6 +52,8 @@ from apbi_lite.primer.pomdp import (
     observation_probabilities,
     pbvi,
     pbvi_comparison,
+    pbvi_error_bound,
+    point_backup,
     policy_tree_count,
     prune,
     tiger,
@@ -314,6 +317,72 @@ def test_pbvi_is_a_lower_bound_on_a_random_model():
     beliefs, anywhere = rng.dirichlet(np.ones(3), size=5), rng.dirichlet(np.ones(3), size=500)
     exact = value(exact_value_iteration(model, 3), anywhere)
     assert np.all(value(pbvi(model, beliefs, 3), anywhere) <= exact + 1e-9)
+
+
+def _backup_via_successors(model, alphas, b, at_successor=True):
+    """PBVI's backup at b written from section 2.1 with explicit successor beliefs: per
+    action and observation, the old vector best at b^a_o (by belief_update), projected
+    back through T and Z; then the action whose vector is best at b. With
+    ``at_successor=False``, the misreading: the old vector best at b itself."""
+    best_value, best = -np.inf, None
+    for a in range(len(model.actions)):
+        vector = model.R[:, a].copy()
+        for o, p_o in enumerate(observation_probabilities(model, b, a)):
+            if p_o <= 0:
+                continue
+            successor = belief_update(model, b, a, o) if at_successor else b
+            alpha = alphas[int(np.argmax(alphas @ successor))]
+            vector += model.gamma * np.array([sum(model.T[a, s, s2] * model.Z[a, s2, o] * alpha[s2]
+                                                  for s2 in range(len(model.states)))
+                                              for s in range(len(model.states))])
+        if vector @ b > best_value:
+            best_value, best = vector @ b, vector
+    return best
+
+
+@pytest.mark.parametrize("model_seed", [None, 5, 6])
+def test_point_backup_takes_the_old_vector_best_at_the_successor_belief(model_seed):
+    """Against an independent computation through b^a_o, on old vectors and beliefs for
+    which taking the vector best at b instead gives a different backup somewhere (checked
+    too, so that the test can tell the two readings apart)."""
+    model = tiger() if model_seed is None else random_model(model_seed)
+    rng = np.random.default_rng(0 if model_seed is None else model_seed)
+    n = len(model.states)
+    alphas = np.vstack([10 * np.eye(n), rng.normal(0, 10, size=(4, n))])
+    beliefs = np.vstack([rng.dirichlet(np.ones(n), size=12), np.full((1, n), 1 / n)])
+    if model_seed is None:
+        beliefs = np.vstack([beliefs, two_state_beliefs([0.45, 0.55, 0.6])])
+    misread = 0
+    for b in beliefs:
+        vectors, _ = point_backup(model, alphas, b)
+        expected = _backup_via_successors(model, alphas, b)
+        np.testing.assert_allclose(vectors[0], expected, rtol=0, atol=1e-9)
+        misread += int(not np.allclose(_backup_via_successors(model, alphas, b, at_successor=False), expected))
+    assert misread > 0
+
+
+def test_belief_set_density_by_hand_and_against_a_dense_search():
+    assert belief_set_density(two_state_beliefs([0.0, 0.5, 1.0])) == pytest.approx(0.5)  # mid-gap at 0.25: 2 * 0.25
+    assert belief_set_density(two_state_beliefs([0.5])) == pytest.approx(1.0)  # an end of the simplex: 2 * 0.5
+    assert belief_set_density(two_state_beliefs([0.2, 0.3])) == pytest.approx(1.4)  # from b(s0) = 1: 2 * 0.7
+    rng = np.random.default_rng(1)
+    everywhere = two_state_beliefs(np.linspace(0, 1, 20001))
+    for _ in range(5):
+        points = two_state_beliefs(rng.random(rng.integers(1, 7)))
+        brute = np.abs(everywhere[:, None, :] - points[None]).sum(axis=-1).min(axis=1).max()
+        assert belief_set_density(points) == pytest.approx(brute, abs=1e-4)
+    with pytest.raises(InputError, match="^beliefs:"):
+        belief_set_density(np.ones((2, 3)) / 3)
+
+
+def test_pbvi_error_bound_is_the_theorem_s_formula_and_holds_on_tiger():
+    model = tiger()
+    grid = two_state_beliefs(np.linspace(0, 1, 3))
+    assert pbvi_error_bound(model, grid) == pytest.approx(110 * 0.5 / 0.05**2)  # R from -100 to 10, gamma 0.95
+    for beliefs in (grid, expand_beliefs(model, np.array([0.5, 0.5]), 3)):
+        gaps = value(exact_value_iteration(model, 4), DENSE) - value(pbvi(model, beliefs, 4), DENSE)
+        assert gaps.max() <= pbvi_error_bound(model, beliefs)
+    assert pbvi_error_bound(tiger(gamma=1.0), grid) == np.inf
 
 
 def test_expansion_reaches_what_the_centre_needs():
