@@ -7,7 +7,9 @@ Methods of ``solve``: ``"uniform"``, APBI on uniformly drawn samples as the pape
 ``"adaptive"``, a fixed budget of evaluations per axis placed by an adaptive scheme
 (:mod:`apbi_lite.adaptive`). Each returns a :class:`~apbi_lite.results.Solution` whose
 ``policy`` maps each axis to millimetres. ``study`` runs ``"uniform"`` or ``"adaptive"``
-over many seeds and returns a :class:`~apbi_lite.results.Study`.
+over many seeds and returns a :class:`~apbi_lite.results.Study`, as do the non-adaptive
+baselines ``"stratified"``, ``"lattice"`` and ``"sobol"`` (:mod:`apbi_lite.adaptive.designs`,
+scored on the same limit objective as the adaptive schemes).
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
-from .adaptive import DEFAULT_BUDGET, DEFAULT_SCHEME, solve_adaptive, study_adaptive
+from .adaptive import DEFAULT_BUDGET, DEFAULT_SCHEME, DESIGNS, solve_adaptive, study_adaptive, study_design
 from .algorithm import Picks, apbi
 from .convergence.study import uniform_study
 from .errors import InputError
@@ -28,7 +30,7 @@ from .sampling import check_sample_count, check_seed, uniform_samples
 from .task import Task, paper_task
 
 METHODS = ("uniform", "dense", "closed-form", "adaptive")
-STUDY_METHODS = ("uniform", "adaptive")
+STUDY_METHODS = ("uniform", "adaptive", *DESIGNS)
 
 
 def solve(task: Task | None = None, n_samples: int = 300, seed: int = 0, method: str = "uniform",
@@ -60,12 +62,15 @@ def study(task: Task | None = None, samples: Iterable[int] = TABLE2_SAMPLES, see
           reading: Reading = DEFAULT, method: str = "uniform", scheme: str | None = None) -> Study:
     """Run a method for every sample count and seed (``seeds``: a count K for 0..K-1, or
     a list): the Table 2 study over seeds (:mod:`apbi_lite.convergence.study`). With
-    ``method="adaptive"`` the counts are budgets of evaluations per axis for ``scheme``."""
+    ``method="adaptive"`` the counts are budgets of evaluations per axis for ``scheme``;
+    with a design (``"stratified"``, ``"lattice"``, ``"sobol"``) they are its points per axis."""
     task = task or paper_task()
     if method == "uniform":
         return uniform_study(task, samples, seeds, reading)
     if method == "adaptive":
         return study_adaptive(task, samples, seeds, scheme or DEFAULT_SCHEME, reading)
+    if method in DESIGNS:
+        return study_design(task, samples, seeds, method, reading)
     raise InputError("method", f"unknown method {method!r}; choose from {', '.join(STUDY_METHODS)}")
 
 

@@ -1,14 +1,15 @@
-"""Adaptive point selection against uniform sampling, side by side in one run.
+"""Adaptive point selection against the non-adaptive baselines, side by side in one run.
 
 Prints, per task: the evaluations per axis each method needs before the pick is within
-1 mm of the continuous optimum on every axis in 95% of 1,000 seeds
-(:func:`apbi_lite.adaptive.evaluations_needed`; notebook 06 prints the record of this
-table, :data:`apbi_lite.adaptive.RECORDED_EVALUATIONS`, and says so whether it still
-matches); the target figure (a budget of 30, the best scheme within 1 mm in at least
-95% of 1,000 seeds on Table 1 and on the two-peak and edge tasks) with where each scheme
-fails; and the wall time per solve. Every method is scored on the continuous-limit value
-function (:mod:`apbi_lite.adaptive`); "uniform, paper" is APBI on uniform samples as the
-paper runs it (the default reading's sampled objective), for reference.
+1 mm of the continuous optimum on every axis in 95% of 1,000 seeds, on a fine grid of
+budgets, with a bootstrap interval over seeds (:func:`apbi_lite.adaptive.evaluations_needed`;
+notebook 06 prints the record of this table, :data:`apbi_lite.adaptive.RECORDED_EVALUATIONS`,
+and this says whether it still matches, printing the record to paste if not); the target
+figure (a budget of 30, the best scheme within 1 mm in at least 95% of 1,000 seeds on
+Table 1 and on the two-peak and edge tasks) with where each scheme fails; and the wall
+time per solve. Every method is scored on the continuous-limit value function
+(:mod:`apbi_lite.adaptive`); "uniform, paper" is APBI on uniform samples as the paper runs
+it (the default reading's sampled objective), for reference.
 """
 
 from __future__ import annotations
@@ -28,24 +29,27 @@ HARD = ("paper", "two-peak", "edge")  # the tasks the target figure is stated fo
 
 def main() -> None:
     started = time.perf_counter()
-    print(f"Evaluations per axis until every axis is within 1 mm of the continuous optimum in 95% of {SEEDS} seeds")
-    print(f"(uniform, limit: every n from 1 to {A.UNIFORM_N_MAX}; schemes: budgets " + ", ".join(map(str, A.BUDGETS))
-          + "; uniform, paper: " + ", ".join(map(str, A.PAPER_COUNTS[:4])) + f", ... {A.PAPER_COUNTS[-1]} samples)")
-    print(A.format_evaluations({}) + "   optimum (mm)")
+    print(f"Evaluations per axis from which every axis is within 1 mm of the continuous optimum in 95% of {SEEDS} "
+          f"seeds [bootstrap 95% interval, {A.RESAMPLES} resamples of the seeds]")
+    print(f"(uniform, limit: every n from 1 to {A.UNIFORM_N_MAX}; uniform, paper: every 10th n to "
+          f"{A.PAPER_COUNTS[-1]}; designs and schemes: every budget to 50, every 5th to 150, every 25th to "
+          f"{A.BUDGETS[-1]})", flush=True)
     table = {}
     for name, make in A.TASKS.items():
         task = make()
         table[name] = A.evaluations_needed(task, SEEDS)
-        optimum = closed_form(task)
-        print(A.format_evaluations({name: table[name]}).splitlines()[1] + "   "
-              + " ".join(f"{v:6.2f}" for v in optimum), flush=True)
+        print(f"{name}: optimum " + " ".join(f"{v:6.2f}" for v in closed_form(task)) + " mm", flush=True)
+    print(A.format_evaluations(table))
     if SEEDS == A.RECORDED_SEEDS:
+        same = table == A.RECORDED_EVALUATIONS
         print("the same as the record notebook 06 prints (adaptive.RECORDED_EVALUATIONS):",
-              "yes" if table == A.RECORDED_EVALUATIONS else "NO: update the record")
+              "yes" if same else "NO: update the record to")
+        if not same:
+            print("{\n" + "".join(f"    {name!r}: {{\n" + "".join(f"        {m!r}: {t!r},\n" for m, t in row.items())
+                                  + "    },\n" for name, row in table.items()) + "}")
 
     at_30 = A.runs_at(30, SEEDS)
-    print(f"\nThe figure: a budget of 30 evaluations per axis, {SEEDS} seeds, share within 1 mm on every axis "
-          "(per axis in brackets)")
+    print(f"\nThe figure: a budget of 30 evaluations per axis, {SEEDS} seeds, share within 1 mm on every axis")
     print(A.format_runs_at(at_30))
     best = {name: max(A.SCHEMES, key=lambda s: share_within(at_30[name][s].errors, 1.0)) for name in at_30}
     scores = {name: share_within(at_30[name][A.DEFAULT_SCHEME].errors, 1.0) for name in HARD}
@@ -71,6 +75,8 @@ def main() -> None:
     print(f"Vectorised over {SEEDS} seeds x 3 axes, budget 30 (best of 3):")
     for s in A.SCHEMES:
         print(f"  {s:<36} {best_of(partial(A.run, task, s, 30, SEEDS), 3) * 1e3:7.1f} ms")
+    for d in A.DESIGNS:
+        print(f"  {d + ' (design)':<36} {best_of(partial(A.study_design, task, [30], SEEDS, d), 3) * 1e3:7.1f} ms")
     print(f"\n(benchmark ran in {time.perf_counter() - started:.0f} s)")
 
 

@@ -3,7 +3,7 @@
 The paper's title says "adaptive", but section 4.3 samples uniformly ("uniform sampling
 was employed, which will be improved in future works") and the conclusion (section 6)
 leaves "sampling optimization using MonteCarlo Method" for later. This package is that
-later: three schemes that choose their points as they go, behind one interface, each
+later: schemes that choose their points as they go, behind one interface, each
 spending exactly ``budget`` value-function evaluations per horizon (axis) and returning
 the best point it evaluated.
 
@@ -37,11 +37,19 @@ The points are continuous: the reading's ``rounding`` applies to the paper's uni
 draws (so uniform sampling's error cannot fall below the optimum's distance to the
 nearest whole millimetre), not to the schemes.
 
+**A black-box exercise.** The limit objective has a closed-form argmax
+(:func:`apbi_lite.exact.closed_form`, zero evaluations), so none of this is needed to
+solve Table 1: the schemes are run as black-box optimisers, seeing only the values they
+ask for, to learn where evaluations should go when no closed form is at hand.
+
 The schemes (:data:`SCHEME_INFO` holds each one's idea and assumptions):
 
 ``belief``
-    Importance sampling from the belief, then population Monte Carlo. Uses the task's
-    sensor intervals: the observers' Gaussians of Definition 4. Several peaks.
+    Belief-seeded kernel search: half the budget drawn from the observers' belief, then
+    ever narrower Gaussian kernels around the most promising points. A search for the
+    maximum; it estimates nothing. Uses the task's sensor intervals (Definition 4).
+``prior``
+    The ablation of ``belief``: the whole budget drawn from the belief, nothing adapted.
 ``refine``
     Successive refinement: a stratified sweep of the interval, then ever smaller windows
     around the best point. Knows nothing of the sensors. One peak: the one that looks
@@ -50,9 +58,13 @@ The schemes (:data:`SCHEME_INFO` holds each one's idea and assumptions):
     The cross-entropy method: one Gaussian refitted to the best points each round.
     Knows nothing of the sensors. One peak.
 
+The non-adaptive baselines (:mod:`apbi_lite.adaptive.designs`: ``stratified``,
+``lattice``, ``sobol``) place all their points at once and are scored on the same
+objective.
+
 The modules: ``objective`` (one axis's counted objective and the draws), ``schemes``
-(the three searches), ``runs`` (over seeds, a seed's solution, studies over budgets,
-the uniform baseline), ``tasks`` (harder tasks), ``comparison`` and ``tables`` (what
+(the searches), ``designs`` (the non-adaptive baselines), ``runs`` (over seeds, a seed's
+solution, studies over budgets, the baselines' studies), ``tasks`` (harder tasks), ``comparison`` and ``tables`` (what
 notebook 06 and the benchmark report), ``plots``. The names below are the ones the
 notebook and the benchmark use.
 """
@@ -63,26 +75,43 @@ from .comparison import (
                          PAPER_COUNTS,
                          RECORDED_EVALUATIONS,
                          RECORDED_SEEDS,
+                         RESAMPLES,
                          UNIFORM_N_MAX,
+                         Threshold,
                          compare,
+                         distinct_at,
                          evaluations_needed,
                          evaluations_to,
                          failures,
                          first_budget_holding,
                          runs_at,
+                         successes,
+                         threshold,
                          uniform_evaluations_to,
 )
+from .designs import DESIGNS, distinct_points, unit_design
 from .objective import AxisProblem, CountedObjective, axis_problems
-from .runs import DEFAULT_BUDGET, Run, run, solve_adaptive, study_adaptive, study_uniform_limit, uniform_limit_picks
+from .runs import (
+                         DEFAULT_BUDGET,
+                         Run,
+                         run,
+                         solve_adaptive,
+                         study_adaptive,
+                         study_design,
+                         study_uniform_limit,
+                         uniform_limit_picks,
+)
 from .schemes import DEFAULT_SCHEME, SCHEME_INFO, SCHEMES, Scheme, SearchTrace, cem_refit, check_scheme
-from .tables import format_compare, format_evaluations, format_runs_at
+from .tables import format_ablation, format_compare, format_evaluations, format_runs_at, share_text
 from .tasks import TASKS, apart_task, edge_task, two_peak_task
 
 __all__ = [
-    "BUDGETS", "EVALUATION_METHODS", "PAPER_COUNTS", "RECORDED_EVALUATIONS", "RECORDED_SEEDS", "UNIFORM_N_MAX",
-    "compare", "evaluations_needed", "evaluations_to", "failures", "first_budget_holding", "runs_at",
-    "uniform_evaluations_to", "AxisProblem", "CountedObjective", "axis_problems", "DEFAULT_BUDGET", "Run", "run",
-    "solve_adaptive", "study_adaptive", "study_uniform_limit", "uniform_limit_picks", "DEFAULT_SCHEME", "SCHEME_INFO",
-    "SCHEMES", "Scheme", "SearchTrace", "cem_refit", "check_scheme", "format_compare", "format_evaluations",
-    "format_runs_at", "TASKS", "apart_task", "edge_task", "two_peak_task",
+    "BUDGETS", "EVALUATION_METHODS", "PAPER_COUNTS", "RECORDED_EVALUATIONS", "RECORDED_SEEDS", "RESAMPLES",
+    "Threshold", "UNIFORM_N_MAX", "compare", "distinct_at", "format_ablation", "evaluations_needed",
+    "evaluations_to", "failures", "first_budget_holding", "runs_at", "successes", "threshold",
+    "uniform_evaluations_to", "DESIGNS", "distinct_points", "unit_design", "AxisProblem", "CountedObjective",
+    "axis_problems", "DEFAULT_BUDGET", "Run", "run", "solve_adaptive", "study_adaptive", "study_design",
+    "study_uniform_limit", "uniform_limit_picks", "DEFAULT_SCHEME", "SCHEME_INFO", "SCHEMES", "Scheme",
+    "SearchTrace", "cem_refit", "check_scheme", "format_compare", "format_evaluations", "format_runs_at",
+    "share_text", "TASKS", "apart_task", "edge_task", "two_peak_task",
 ]

@@ -18,7 +18,18 @@ from .objective import axis_problems
 from .runs import Run
 
 #: One colour per method, the same in every figure.
-COLOURS = {"uniform": "0.45", "belief": "C0", "refine": "C1", "cem": "C2"}
+COLOURS = {"uniform": "0.45", "stratified": "C4", "lattice": "C5", "sobol": "C6", "belief": "C0", "prior": "C9",
+           "refine": "C1", "cem": "C2"}
+
+
+def _legend_beside(ax) -> None:
+    """The legend to the right of the axes, off the data."""
+    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
+
+
+def _legend_below(ax, columns: int = 2) -> None:
+    """The legend under the axes' label, off the data."""
+    ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.2), ncols=columns, frameon=False)
 
 
 def _curve(task: Task, axis: int, lo: float, hi: float, reading: Reading, points: int = 2001):
@@ -40,11 +51,12 @@ def objective_figure(task: Task, reading: Reading = DEFAULT, half_width: float =
         opt = problem.objective.mode()
         u, v = _curve(task, a, opt - half_width, opt + half_width, reading)
         ax.plot(u, v, "k-", lw=1.5)
-        ax.axvspan(opt - 1, opt + 1, color="C3", alpha=0.15, label="within 1 mm")
-        ax.axvline(opt, color="C3", lw=1, label=f"optimum {opt:.2f} mm")
+        ax.axvspan(opt - 1, opt + 1, color="C3", alpha=0.15, label="within 1 mm of the optimum")
+        ax.axvline(opt, color="C3", lw=1, label="the optimum")
         ax.set(xlabel=f"{task.axes[a]} (mm)", title=f"{task.axes[a]}: optimum {opt:.2f} mm")
-        ax.legend(fontsize="small", loc="upper left")
     np.atleast_1d(axes)[0].set_ylabel("V / max V")
+    fig.legend(*np.atleast_1d(axes)[0].get_legend_handles_labels(), fontsize="small", loc="outside lower center",
+               ncols=2, frameon=False)
     fig.suptitle(f"The value every method maximises (continuous limit), {title}")
     return fig
 
@@ -72,7 +84,7 @@ def uniform_waste_figure(task: Task, picks: np.ndarray, samples: np.ndarray, see
     left.axvspan(opt - 1, opt + 1, color="C3", alpha=0.15)
     left.set(xlabel=f"{task.axes[0]} (mm)", ylabel="V / max V", ylim=(-0.1, 1.1),
              title=f"{n} uniform samples, seed {seed}: where they land on {task.axes[0]}")
-    left.legend(fontsize="small", loc="upper right")
+    _legend_below(left)
 
     counts = np.arange(1, n_max + 1)
     width = problem.hi - problem.lo
@@ -88,7 +100,7 @@ def uniform_waste_figure(task: Task, picks: np.ndarray, samples: np.ndarray, see
                            textcoords="offset points", xytext=(5, -12), fontsize="small")
     right.set(xlabel="uniform samples n per axis", ylabel="share of seeds (%)", ylim=(0, 102),
               title="Pick within 1 mm of the optimum")
-    right.legend(fontsize="small", loc="lower right")
+    _legend_below(right)
     return fig
 
 
@@ -125,7 +137,7 @@ def rounds_figure(runs: Mapping[str, Run], axis: int = 1, zoom: float = 6.0):
 
 
 def budget_figure(studies: Mapping[str, Study], title: str = "Table 1", mark: int = 30):
-    """Error against budget for uniform sampling and every scheme: the median distance
+    """Error against budget for every method of ``studies``: the median distance
     to the optimum with a 5-95% band over seeds, and the share of seeds within 1 mm on
     every axis."""
     import matplotlib.pyplot as plt
@@ -148,7 +160,7 @@ def budget_figure(studies: Mapping[str, Study], title: str = "Table 1", mark: in
               title="Every axis within 1 mm")
     for ax in (left, right):
         ax.axvline(mark, color="0.6", lw=0.8, ls="--")
-        ax.legend(fontsize="small")
+    _legend_beside(right)
     seeds = len(next(iter(studies.values())).seeds)
     fig.suptitle(f"{seeds} seeds; every method scored on the same (continuous-limit) value")
     return fig
@@ -168,7 +180,7 @@ def two_peak_figure(runs: Mapping[str, Run], axis: int = 0, window: tuple[float,
     left.plot(u, v, "k-")
     left.axvline(opt, color="C3", lw=1, label=f"optimum {opt:.2f} mm")
     left.set(xlabel=f"{task.axes[axis]} (mm)", ylabel="V / max V", title=f"The value on {task.axes[axis]}: two peaks")
-    left.legend(fontsize="small")
+    _legend_below(left, 1)
     bins = np.linspace(lo, hi, 101)
     for name, result in runs.items():
         hit = 100 * share_within(result.errors[:, [axis]], 1.0)
@@ -177,5 +189,5 @@ def two_peak_figure(runs: Mapping[str, Run], axis: int = 0, window: tuple[float,
     right.axvline(opt, color="C3", lw=1)
     right.set(xlabel=f"{task.axes[axis]} pick (mm)", ylabel="seeds", yscale="log",
               title=f"Picks of {seeds} seeds, {budget} evaluations")
-    right.legend(fontsize="small", loc="upper left")
+    _legend_below(right)
     return fig

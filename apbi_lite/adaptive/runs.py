@@ -1,6 +1,7 @@
 """Running the schemes over seeds: a :class:`Run` per scheme and budget, one seed's
-:class:`~apbi_lite.results.Solution`, the study over budgets, and uniform sampling scored
-on the same continuous-limit objective (the fair baseline).
+:class:`~apbi_lite.results.Solution`, the study over budgets, and the non-adaptive
+baselines (uniform sampling and the designs of :mod:`apbi_lite.adaptive.designs`) scored
+on the same continuous-limit objective.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from ..readings import DEFAULT, Reading
 from ..results import CountStats, Solution, Study
 from ..sampling import SEED_BLOCK, check_counts, check_sample_count, check_seed, seed_list, uniform_samples
 from ..task import Task, paper_task
+from .designs import check_design, design_picks
 from .objective import axis_problems
 from .schemes import DEFAULT_SCHEME, SCHEME_INFO, SearchTrace, check_scheme
 
@@ -154,3 +156,16 @@ def study_uniform_limit(task: Task | None = None, samples: Iterable[int] = (DEFA
                   "uniform (scored on the limit objective)")
 
 
+
+
+def study_design(task: Task | None = None, samples: Iterable[int] = (DEFAULT_BUDGET,),
+                 seeds: int | Iterable[int] = 1000, design: str = "stratified", reading: Reading = DEFAULT) -> Study:
+    """A non-adaptive design (:data:`~apbi_lite.adaptive.designs.DESIGNS`) with n points per
+    axis, scored on the limit objective like the schemes, as a :class:`Study` (one row
+    per n, against the continuous optimum): ``study(task, samples, seeds, method=design)``."""
+    task = task or paper_task()
+    design = check_design(design)
+    counts = check_counts(samples)
+    seeds_ = seed_list(seeds)
+    picks = design_picks(task, design, counts, seeds_, reading)
+    return _study(task, reading, seeds_, closed_form(task, reading), picks, design)

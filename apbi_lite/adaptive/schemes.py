@@ -17,12 +17,14 @@ import numpy as np
 from ..errors import InputError
 from .objective import AxisProblem, draw_mixture, mixture_log_density, truncated_normal
 
-#: The adaptive schemes, by name (``solve(..., method="adaptive", scheme=NAME)``).
-SCHEMES = ("belief", "refine", "cem")
+#: The schemes, by name (``solve(..., method="adaptive", scheme=NAME)``): ``prior`` is
+#: the ablation of ``belief`` (its first stage alone, with the whole budget, no adaptation).
+SCHEMES = ("belief", "prior", "refine", "cem")
 
 
-#: The scheme used when none is named: the best on Table 1 and on the two-peak and edge
-#: tasks (it fails on the apart task; see the benchmark).
+#: The scheme used when none is named. Within 1 mm in at least 95% of seeds at a budget of
+#: 30 on Table 1 and the two-peak and edge tasks (it fails on the apart task); its
+#: ablation ``prior`` does as well or better on all four (notebook 06, section 4.1).
 DEFAULT_SCHEME = "belief"
 
 
@@ -90,26 +92,47 @@ def _uniform_sweep(u: np.ndarray, lo: float, hi: float) -> np.ndarray:
     return lo + (np.arange(k) + u) * (hi - lo) / k
 
 
+def _belief_draws(problem: AxisProblem, uniforms: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Independent draws from the observers' belief on the axis (Definition 4's
+    Gaussians, equal weight per observer, each truncated to the interval), one per row of
+    ``uniforms`` (..., k, 2); returns the points and log q, the density they came from."""
+    means, sds = problem.belief_means, problem.belief_sds
+    w0 = np.full(means.size, 1.0 / means.size)
+    x = draw_mixture(uniforms[..., 0], uniforms[..., 1], w0, means, sds, problem.lo, problem.hi)
+    return x, mixture_log_density(x, w0, means, sds, problem.lo, problem.hi)
+
+
+def search_prior(problem: AxisProblem, budget: int, uniforms: np.ndarray) -> SearchTrace:
+    """The ablation: the whole budget drawn independently from the observers' belief
+    (the first stage of :func:`search_belief`, with no adaptive stage after it), one
+    round; the pick is the best point drawn. Its first k points are ``belief``'s first
+    round at a budget of 2k (the same uniforms), so the two compare seed by seed."""
+    rec = _Recorder(problem)
+    rec.evaluate(_belief_draws(problem, uniforms[:, :budget])[0])
+    return rec.trace()
+
+
 def search_belief(problem: AxisProblem, budget: int, uniforms: np.ndarray, kernels: int = 10) -> SearchTrace:
-    """Importance sampling from the belief, then population Monte Carlo.
+    """Belief-seeded kernel search: draws from the belief, then ever narrower Gaussian
+    kernels around the most promising points. A stochastic search for the maximum; it
+    estimates no integral (it borrows its ranking from importance sampling, nothing else).
 
     Round 0 spends half the budget on draws from the observers' belief mixture
     (Definition 4, equal weight per observer, truncated to the interval). Each later
-    round draws from Gaussian kernels at the ``kernels`` points so far with the largest
-    importance weights V/q (q: the density a point was drawn from), each kernel weighted
-    by its point's weight, as wide as the narrowest observer's sd in round 1 and halving
-    each round after.
+    round draws from Gaussian kernels centred at the ``kernels`` points so far with the
+    largest ratio V/q of value to the density q the point was drawn from (a ratio that
+    favours good points the belief made unlikely), each kernel chosen with probability
+    proportional to that ratio, as wide as the narrowest observer's sd in round 1 and
+    halving each round after. The pick is the best point evaluated.
     """
     rec = _Recorder(problem)
     sizes = round_sizes(budget, math.ceil(budget / 2), 5)
     lo, hi = problem.lo, problem.hi
-    means, sds = problem.belief_means, problem.belief_sds
-    w0 = np.full(means.size, 1.0 / means.size)
     k = sizes[0]
-    x = draw_mixture(uniforms[:, :k, 0], uniforms[:, :k, 1], w0, means, sds, lo, hi)
-    log_q = [mixture_log_density(x, w0, means, sds, lo, hi)]
+    x, log_q0 = _belief_draws(problem, uniforms[:, :k])
+    log_q = [log_q0]
     rec.evaluate(x)
-    start, width = k, 2.0 * float(sds.min())
+    start, width = k, 2.0 * float(problem.belief_sds.min())
     for k in sizes[1:]:
         width /= 2.0
         pts, log_v = rec.so_far()
@@ -118,7 +141,7 @@ def search_belief(problem: AxisProblem, budget: int, uniforms: np.ndarray, kerne
         pts, log_w = np.take_along_axis(pts, heaviest, axis=-1), np.take_along_axis(log_w, heaviest, axis=-1)
         top = log_w.max(axis=-1, keepdims=True)
         w = np.exp(log_w - np.where(np.isfinite(top), top, 0.0))
-        w = np.where(w.sum(axis=-1, keepdims=True) > 0, w, 1.0)  # every value underflowed: weigh all alike
+        w = np.where(w.sum(axis=-1, keepdims=True) > 0, w, 1.0)  # every ratio underflowed: choose all alike
         w = w / w.sum(axis=-1, keepdims=True)
         kernel = np.full(pts.shape, width)
         u = uniforms[:, start:start + k]
@@ -212,11 +235,18 @@ class Scheme:
 SCHEME_INFO: dict[str, Scheme] = {
     "belief": Scheme(
         "belief", search_belief,
-        "Spend half the budget where the observers believe the demonstrator is (their Gaussians, Definition 4), "
-        "weighting each point by its value over the density it was drawn from (importance sampling). Then redraw "
-        "around the ten heaviest points with kernels that halve in width each round (population Monte Carlo).",
+        "Spend half the budget on draws from the observers' belief (their Gaussians, Definition 4). Then draw "
+        "around the ten points with the largest ratio of value to the density they were drawn from, with Gaussian "
+        "kernels that halve in width each round: a search for the maximum seeded by the belief.",
         "every peak of the value lies where some observer's belief puts mass; it reads the task's sensor intervals. "
         "Several peaks are fine: each observer seeds its own",
+        "several", True),
+    "prior": Scheme(
+        "prior", search_prior,
+        "Spend the whole budget on independent draws from the observers' belief (their Gaussians, Definition 4) "
+        "and keep the best point. The ablation of belief: its first stage alone, nothing adapts.",
+        "the same as belief: every peak of the value lies where some observer's belief puts mass; it reads the "
+        "task's sensor intervals",
         "several", True),
     "refine": Scheme(
         "refine", search_refine,

@@ -253,21 +253,22 @@ def test_figures_draw(monkeypatch):
         plt.close(fig)
 
 
-def test_recorded_evaluations_are_what_the_package_computes():
+@pytest.mark.parametrize("name", list(A.TASKS))
+def test_recorded_evaluations_are_what_the_package_computes(name):
     """Notebook 06 prints :data:`adaptive.RECORDED_EVALUATIONS` instead of recomputing it
-    (about 35 s): recompute it here, over the seeds it was recorded for."""
+    (minutes): recompute it here, task by task, over the seeds it was recorded for."""
     assert set(A.RECORDED_EVALUATIONS) == set(A.TASKS)
-    for name, make in A.TASKS.items():
-        assert A.evaluations_needed(make(), A.RECORDED_SEEDS) == A.RECORDED_EVALUATIONS[name], name
+    assert A.evaluations_needed(A.TASKS[name](), A.RECORDED_SEEDS) == A.RECORDED_EVALUATIONS[name]
 
 
 def test_format_evaluations_says_when_a_method_never_gets_there():
     text = A.format_evaluations(A.RECORDED_EVALUATIONS)
     lines = text.splitlines()
-    assert len(lines) == 1 + len(A.TASKS)
-    assert lines[0].split()[0] == "task" and "uniform, paper" in lines[0]
-    apart = next(line for line in lines if line.startswith("apart"))
-    assert apart.split()[1:] == [">", "1000", "309", ">", "300", "25", "50"]
+    assert lines[0].split()[0] == "method" and lines[0].split()[1:] == list(A.TASKS)
+    assert [line[:15].strip() for line in lines[1:]] == list(A.EVALUATION_METHODS)
+    paper = next(line for line in lines if line.startswith("uniform, paper"))
+    assert "> 1000 [> 1000, > 1000]" in paper  # never within 1 mm in 95% of seeds on the edge and apart tasks
+    assert A.Threshold(None, 300, None, 400).text() == "> 400 [300, > 400]"
 
 
 def test_runs_at_failures_and_its_table_agree_with_the_runs():
@@ -282,19 +283,23 @@ def test_runs_at_failures_and_its_table_agree_with_the_runs():
     assert set(fails) == set(A.SCHEMES)
     assert fails["belief"] == ["apart (z)"] and "paper (y)" in fails["refine"]
     table = A.format_runs_at(runs).splitlines()
-    assert len(table) == 1 + len(tasks)
-    assert f"{share_within(belief.errors, 1.0):.1%} (" in table[2]
+    assert len(table) == 1 + len(tasks) * len(A.SCHEMES)
+    line = next(t for t in table if t.split()[:2] == ["apart", "belief"])
+    assert line.split()[2] == f"{share_within(belief.errors, 1.0):.1%}"
 
 
 def test_compare_and_format_compare():
     task = paper_task()
     studies = A.compare(task, (10, 30), 50)
-    assert list(studies) == ["uniform", *A.SCHEMES]
+    assert list(studies) == ["uniform", *A.DESIGNS, *A.SCHEMES]
     text = A.format_compare(studies, (30,))
     rows = text.splitlines()[2:]
     assert [r.split()[0] for r in rows] == list(studies) and all(r.split()[1] == "30" for r in rows)
     belief30 = studies["belief"].row(30)
-    assert rows[1].split()[2] == f"{belief30.median_error_mm:.3f}"
+    belief_row = rows[list(studies).index("belief")].split()
+    assert belief_row[2] == f"{belief30.median_error_mm:.3f}"
+    low, high = belief30.within_interval(1.0)
+    assert belief_row[4:7] == [f"{belief30.within(1):.1%}", f"[{100 * low:.1f},", f"{100 * high:.1f}]"]
 
 
 def test_peaks_finds_both_of_ys_peaks_and_the_modes_height_is_one():
