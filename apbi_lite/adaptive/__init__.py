@@ -81,13 +81,11 @@ from .comparison import (
                          compare,
                          distinct_at,
                          evaluations_needed,
-                         evaluations_to,
                          failures,
                          first_budget_holding,
                          runs_at,
                          successes,
                          threshold,
-                         uniform_evaluations_to,
 )
 from .designs import DESIGNS, distinct_points, unit_design
 from .objective import AxisProblem, CountedObjective, axis_problems
@@ -108,8 +106,8 @@ from .tasks import TASKS, apart_task, edge_task, two_peak_task
 __all__ = [
     "BUDGETS", "EVALUATION_METHODS", "PAPER_COUNTS", "RECORDED_EVALUATIONS", "RECORDED_SEEDS", "RESAMPLES",
     "Threshold", "UNIFORM_N_MAX", "compare", "distinct_at", "format_ablation", "evaluations_needed",
-    "evaluations_to", "failures", "first_budget_holding", "runs_at", "successes", "threshold",
-    "uniform_evaluations_to", "DESIGNS", "distinct_points", "unit_design", "AxisProblem", "CountedObjective",
+    "failures", "first_budget_holding", "runs_at", "successes", "threshold",
+    "DESIGNS", "distinct_points", "unit_design", "AxisProblem", "CountedObjective",
     "axis_problems", "DEFAULT_BUDGET", "Run", "run", "solve_adaptive", "study_adaptive", "study_design",
     "study_uniform_limit", "uniform_limit_picks", "DEFAULT_SCHEME", "SCHEME_INFO", "SCHEMES", "Scheme",
     "SearchTrace", "cem_refit", "check_scheme", "format_compare", "format_evaluations", "format_runs_at",

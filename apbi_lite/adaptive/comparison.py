@@ -34,21 +34,6 @@ def first_budget_holding(budgets: Sequence[int], shares: Sequence[float], share:
     return int(first) if np.isfinite(first) else None
 
 
-def evaluations_to(study: Study, mm: float = 1.0, share: float = 0.95) -> int | None:
-    """From a study's rows: the evaluations (budget or sample count) from which at least
-    ``share`` of seeds are within ``mm`` on every axis (None: not by its largest row)."""
-    return first_budget_holding([r.evaluations for r in study.rows], [r.within(mm) for r in study.rows], share)
-
-
-def uniform_evaluations_to(task: Task, seeds: int | Iterable[int] = 1000, reading: Reading = DEFAULT,
-                           mm: float = 1.0, share: float = 0.95, n_max: int = 1000) -> int | None:
-    """Uniform sampling on the limit objective, every n from 1 to ``n_max``: the exact
-    sample count from which ``share`` of seeds are within ``mm`` on every axis."""
-    picks = uniform_limit_picks(task, n_max, seeds, reading)
-    shares = share_within(picks - closed_form(task, reading), mm)
-    return first_budget_holding(list(range(1, n_max + 1)), list(shares), share)
-
-
 def compare(task: Task | None = None, budgets: Iterable[int] = (10, 20, 30, 50, 100), seeds: int | Iterable[int] = 1000,
             reading: Reading = DEFAULT, schemes: Sequence[str] = SCHEMES, designs: Sequence[str] = DESIGNS,
             progress: bool = False) -> dict[str, Study]:
