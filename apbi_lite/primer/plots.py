@@ -37,7 +37,7 @@ def plot_beliefs_on_simplex(model: DiscretePOMDP, beliefs: np.ndarray, steps: li
                          ha="right", fontsize="small")
     simplex.set(xlabel=first, ylabel=second, xlim=(-0.1, 1.1), ylim=(-0.1, 1.1), aspect="equal",
                 title="beliefs on the simplex (arrows: updates)")
-    simplex.legend(loc="lower left", fontsize="small")
+    simplex.legend(loc="upper center", bbox_to_anchor=(0.5, -0.18), fontsize="small", frameon=False)  # off the data
     trace.plot(range(len(beliefs)), beliefs[:, 0], "o-", color="0.3")
     trace.set_xticks(range(len(beliefs)), [f"{k}: {s}" for k, s in enumerate(["start"] + steps)],
                      rotation=30, ha="right", fontsize="small")
@@ -112,6 +112,6 @@ def plot_pbvi_comparison(model: DiscretePOMDP, comparison: PBVIComparison,
                      f"{len(c.reached)} beliefs reached from {centre}, horizon {c.horizon}")
     axes[0].set_ylim(*ylim)
     for ax in axes:
-        ax.legend(loc="lower center", fontsize="small")
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=3, fontsize="small", frameon=False)
     fig.tight_layout()
     return fig
