@@ -17,6 +17,11 @@
   stays at 0 (the cylindrical grasp), so it is a fixed joint here. The proximal and
   distal finger joints turn about the glass axis, positive closing.
 
+  Collision: every <visual> has a <collision> twin 3 mm larger all round (boxes 6 mm
+  longer per side, cylinders and spheres 3 mm more radius, cylinders 6 mm longer), and
+  the grasped glass (r 0.04 m, 0.2 m tall) is a cylinder 2 mm larger; apbi_lite.robot.collision
+  checks them with FCL.
+
   Frame "glass" is the grasped glass: origin on the glass axis at mid-height (the grasp
   point), z along the glass axis (up when the glass stands), x pointing back to the
   wrist (-flange z).
@@ -34,11 +39,19 @@
       <geometry><box size="0.30 0.30 0.04"/></geometry>
       <material name="base_grey"/>
     </visual>
+ <collision>
+   <origin xyz="0 0 0.02"/>
+   <geometry><box size="0.306 0.306 0.046"/></geometry>
+ </collision>
     <visual>
       <origin xyz="0 0 0.15"/>
       <geometry><cylinder radius="0.11" length="0.22"/></geometry>
       <material name="base_grey"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.15"/>
+      <geometry><cylinder radius="0.113" length="0.226"/></geometry>
+    </collision>
   </link>
 
   <!-- DH frame 0: the intersection of joints 1 and 2 -->
@@ -55,6 +68,10 @@
       <geometry><cylinder radius="0.10" length="0.10"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 -0.04"/>
+      <geometry><cylinder radius="0.103" length="0.106"/></geometry>
+    </collision>
   </link>
   <joint name="wam_j1" type="revolute">
     <parent link="wam_shoulder"/>
@@ -69,6 +86,9 @@
       <geometry><cylinder radius="0.085" length="0.20"/></geometry>
       <material name="arm_white"/>
     </visual>
+    <collision>
+      <geometry><cylinder radius="0.088" length="0.206"/></geometry>
+    </collision>
   </link>
   <joint name="wam_j2" type="revolute">
     <parent link="wam_link1"/>
@@ -85,6 +105,10 @@
       <geometry><cylinder radius="0.055" length="0.42"/></geometry>
       <material name="arm_white"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.26"/>
+      <geometry><cylinder radius="0.058" length="0.426"/></geometry>
+    </collision>
   </link>
   <joint name="wam_j3" type="revolute">
     <parent link="wam_link2"/>
@@ -100,11 +124,18 @@
       <geometry><cylinder radius="0.06" length="0.13"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <collision>
+      <geometry><cylinder radius="0.063" length="0.136"/></geometry>
+    </collision>
     <visual>
       <origin xyz="-0.045 -0.15 0" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.045" length="0.24"/></geometry>
       <material name="arm_white"/>
     </visual>
+    <collision>
+      <origin xyz="-0.045 -0.15 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.048" length="0.246"/></geometry>
+    </collision>
   </link>
   <joint name="wam_j4" type="revolute">
     <parent link="wam_link3"/>
@@ -120,6 +151,9 @@
       <geometry><sphere radius="0.05"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <collision>
+      <geometry><sphere radius="0.053"/></geometry>
+    </collision>
   </link>
   <joint name="wam_j5" type="revolute">
     <parent link="wam_link4"/>
@@ -134,6 +168,9 @@
       <geometry><cylinder radius="0.035" length="0.11"/></geometry>
       <material name="arm_white"/>
     </visual>
+    <collision>
+      <geometry><cylinder radius="0.038" length="0.116"/></geometry>
+    </collision>
   </link>
   <joint name="wam_j6" type="revolute">
     <parent link="wam_link5"/>
@@ -149,6 +186,10 @@
       <geometry><cylinder radius="0.045" length="0.05"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.035"/>
+      <geometry><cylinder radius="0.048" length="0.056"/></geometry>
+    </collision>
   </link>
   <joint name="wam_j7" type="revolute">
     <parent link="wam_link6"/>
@@ -173,11 +214,19 @@
       <geometry><cylinder radius="0.045" length="0.068"/></geometry>
       <material name="hand_grey"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.034"/>
+      <geometry><cylinder radius="0.048" length="0.074"/></geometry>
+    </collision>
     <visual>
       <origin xyz="0 0 0.074"/>
-      <geometry><box size="0.076 0.15 0.012"/></geometry>
+      <geometry><box size="0.076 0.12 0.012"/></geometry>
       <material name="hand_grey"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.074"/>
+      <geometry><box size="0.082 0.126 0.018"/></geometry>
+    </collision>
   </link>
   <joint name="bhand_mount" type="fixed">
     <parent link="wam_flange"/>
@@ -191,6 +240,10 @@
       <geometry><box size="0.02 0.015 0.07"/></geometry>
       <material name="finger_dark"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.035"/>
+      <geometry><box size="0.026 0.021 0.076"/></geometry>
+    </collision>
   </link>
   <joint name="bhand_finger1_j2" type="revolute">
     <parent link="bhand_palm"/>
@@ -205,6 +258,10 @@
       <geometry><box size="0.018 0.013 0.05"/></geometry>
       <material name="finger_dark"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.025"/>
+      <geometry><box size="0.024 0.019 0.056"/></geometry>
+    </collision>
   </link>
   <joint name="bhand_finger1_j3" type="revolute">
     <parent link="bhand_finger1_proximal"/>
@@ -220,6 +277,10 @@
       <geometry><box size="0.02 0.015 0.07"/></geometry>
       <material name="finger_dark"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.035"/>
+      <geometry><box size="0.026 0.021 0.076"/></geometry>
+    </collision>
   </link>
   <joint name="bhand_finger2_j2" type="revolute">
     <parent link="bhand_palm"/>
@@ -234,6 +295,10 @@
       <geometry><box size="0.018 0.013 0.05"/></geometry>
       <material name="finger_dark"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.025"/>
+      <geometry><box size="0.024 0.019 0.056"/></geometry>
+    </collision>
   </link>
   <joint name="bhand_finger2_j3" type="revolute">
     <parent link="bhand_finger2_proximal"/>
@@ -250,6 +315,10 @@
       <geometry><box size="0.02 0.015 0.07"/></geometry>
       <material name="finger_dark"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.035"/>
+      <geometry><box size="0.026 0.021 0.076"/></geometry>
+    </collision>
   </link>
   <joint name="bhand_finger3_j2" type="revolute">
     <parent link="bhand_palm"/>
@@ -264,6 +333,10 @@
       <geometry><box size="0.018 0.013 0.05"/></geometry>
       <material name="finger_dark"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.025"/>
+      <geometry><box size="0.024 0.019 0.056"/></geometry>
+    </collision>
   </link>
   <joint name="bhand_finger3_j3" type="revolute">
     <parent link="bhand_finger3_proximal"/>
@@ -273,11 +346,16 @@
     <limit lower="0" upper="0.8378" effort="1" velocity="1.0"/>
   </joint>
 
-  <!-- the grasped glass: on the flange z at the grasp point, its axis along flange x -->
-  <link name="glass"/>
+  <!-- the grasped glass: on the flange z at the grasp point, its axis along -flange x, so that the
+       single finger (3) lies on the lip side and the two spread fingers on the far side -->
+  <link name="glass">
+    <collision>
+      <geometry><cylinder radius="0.042" length="0.204"/></geometry>
+    </collision>
+  </link>
   <joint name="glass_grasp" type="fixed">
     <parent link="wam_flange"/>
     <child link="glass"/>
-    <origin xyz="0 0 0.12" rpy="0 1.5707963267948966 0"/>
+    <origin xyz="0 0 0.12" rpy="3.141592653589793 1.5707963267948966 0"/>
   </joint>
 </robot>

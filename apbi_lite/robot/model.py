@@ -38,7 +38,7 @@ DH_TABLE = np.array(
 
 # The glass both the arm and the table hold (metres): a plain tumbler.
 GLASS_RADIUS = 0.04
-GLASS_HEIGHT = 0.12
+GLASS_HEIGHT = 0.20
 GLASS_WALL = 0.003
 # BarrettHand coupling: the distal joint follows the proximal one at 48/140 of its travel.
 DISTAL_PER_PROXIMAL = 48.0 / 140.0
@@ -124,7 +124,7 @@ JOINT_LIMITS.setflags(write=False)
 
 @dataclass(frozen=True)
 class Shape:
-    """One primitive <visual> of a link: kind "box" (size = x, y, z extents), "cylinder"
+    """One primitive <visual> or <collision> of a link: kind "box" (size = x, y, z extents), "cylinder"
     (size = radius, length along the local z) or "sphere" (size = radius), placed at
     ``origin`` (4x4) in the link frame, coloured ``rgba``."""
 
@@ -133,6 +133,16 @@ class Shape:
     size: tuple[float, ...]
     origin: np.ndarray
     rgba: tuple[float, float, float, float]
+
+
+def _geometry_size(link: ET.Element, geometry: ET.Element) -> tuple[float, ...]:
+    if geometry.tag == "box":
+        return tuple(float(v) for v in _floats(geometry.get("size"), ()))
+    if geometry.tag == "cylinder":
+        return (float(_attribute(geometry, "radius")), float(_attribute(geometry, "length")))
+    if geometry.tag == "sphere":
+        return (float(_attribute(geometry, "radius")),)
+    raise ValueError(f"{URDF_RESOURCE}: link {link.get('name')} has unsupported geometry {geometry.tag}")
 
 
 @lru_cache(maxsize=1)
@@ -145,21 +155,23 @@ def link_shapes() -> tuple[Shape, ...]:
     for link in root.iter("link"):
         for visual in link.iter("visual"):
             geometry = next(iter(_child(visual, "geometry")))
-            size: tuple[float, ...]
-            if geometry.tag == "box":
-                size = tuple(_floats(geometry.get("size"), ()))
-            elif geometry.tag == "cylinder":
-                size = (float(_attribute(geometry, "radius")), float(_attribute(geometry, "length")))
-            elif geometry.tag == "sphere":
-                size = (float(_attribute(geometry, "radius")),)
-            else:
-                raise ValueError(f"{URDF_RESOURCE}: link {link.get('name')} has unsupported geometry {geometry.tag}")
             material = _child(visual, "material")
             colour = material.find("color")
             rgba = _attribute(colour, "rgba") if colour is not None else colours[_attribute(material, "name")]
             r, g, b, alpha = _floats(rgba, ())
-            shapes.append(Shape(_attribute(link, "name"), geometry.tag, size, _origin(visual), (r, g, b, alpha)))
+            shapes.append(Shape(_attribute(link, "name"), geometry.tag, _geometry_size(link, geometry),
+                                _origin(visual), (r, g, b, alpha)))
     return tuple(shapes)
+
+
+@lru_cache(maxsize=1)
+def collision_shapes() -> tuple[Shape, ...]:
+    """Every <collision> of every link in the URDF: the visuals' primitives 3 mm larger all
+    round, and the grasped glass (``rgba`` is unused, all zero)."""
+    return tuple(Shape(_attribute(link, "name"), geometry.tag, _geometry_size(link, geometry), _origin(collision),
+                       (0.0, 0.0, 0.0, 0.0))
+                 for link in _root().iter("link") for collision in link.iter("collision")
+                 for geometry in [next(iter(_child(collision, "geometry")))])
 
 
 def fixed_offset(child_link: str) -> np.ndarray:

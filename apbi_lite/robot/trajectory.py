@@ -1,43 +1,52 @@
-"""The pour as the arm carries it out: from the APBI policy to joint angles over time.
+"""The pour as the arm carries it out: from the APBI policy to a timed, collision-checked
+joint trajectory, and the water it pours.
 
 The convention (section 5.1 leaves it open; this is the one drawn in the scene):
 
 - The world is the robot's base-plate frame, z up. The arm stands on a pedestal beside
-  the table, whose top is ``Layout.table_height`` (0.25 m) above the base plate, so the
-  shoulder is 0.1 m above the table: low grasps from a base on the table top itself
-  left joint 6 at its stop. The two glasses stand on the table, the target glass at
-  ``Layout.target`` and the full one at ``Layout.source``.
+  the table; the table top is 0.05 m below the base plate (``Layout.table_height``), so
+  the shoulder is 0.396 m above the table and the upper arm and elbow stay clear of it.
+  The two glasses stand on the table, the target glass at ``Layout.target`` and the
+  source glass, filled to ``Layout.fill`` of its height, at ``Layout.source``.
 - The policy (x, y, z) in mm is the position of the pouring glass's **lip** (the rim
   point the water leaves from) in the **policy frame**: world-aligned axes, origin at
   the corner (smallest x, smallest y) of the square the target glass's footprint fills,
-  at the height of its rim. The task's range box (0..150, 0..300, 0..150 mm) thus
-  starts at the target glass and the glass's axis stands at policy (R, R) = (40, 40) mm:
-  a lip at the demonstrator's (about 39, 42, 40) mm hangs over the opening's centre,
-  4 cm above the rim.
+  at the height of its rim. The target glass's axis stands at policy (40, 40) mm, so a
+  lip at the demonstrator's (about 39, 42, 40) mm hangs over the opening's centre, 4 cm
+  above the rim.
 - The hand grasps the glass from the side, approaching along world +y, and pours by
-  turning the glass about that approach axis (through the grasp point), so that the
-  lip leads toward ``Layout.pour_toward`` (-1: toward the robot, along -x).
+  turning the glass about an axis parallel to the approach **through the lip**, so that
+  the lip stays at the policy point while the water runs, leading toward
+  ``Layout.pour_toward`` (-1: toward the robot, along -x).
 
-The motion, as a list of glass poses interpolated between key poses: reach (the hand
-comes in along the approach), grasp (the fingers close), lift, carry (to the upright
-glass above the pour point), tilt (past 90 degrees, to ``Layout.hold_tilt_deg``), pour
-(hold while the water runs), tilt back, return, set down, release, retreat. Every
-waypoint's flange pose is solved by IK warm-started from the previous waypoint; several
-start configurations are tracked as one batch and the smoothest complete track is kept.
+The motion, as glass poses interpolated between key poses, each phase from rest to rest:
+reach, grasp, lift, carry (to just above the pour pose, already tilted to
+``Layout.pre_tilt``, a few degrees short of where the water would spill), lower (the lip
+to the policy point), tilt (about the lip, to ``Layout.hold_tilt_deg``), pour (hold),
+tilt back, raise, return, set down, release, retreat. Every waypoint's flange pose is
+solved by IK warm-started from the previous one; several start configurations are
+tracked as one batch and the smoothest complete track kept; then a null-space term pulls
+every waypoint toward one posture (:func:`centre_in_null_space`), so the same glass pose
+gets the same joint angles at the start and the end. Each phase is timed within the
+joint limits by toppra (:mod:`apbi_lite.robot.timing`), sampled at ``SAMPLE_RATE``, and
+the samples are checked for clearance by FCL (:mod:`apbi_lite.robot.collision`).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from apbi_lite.errors import InputError
+from apbi_lite.robot.collision import Clearance, Obstacle, clearance, scene_obstacles
 from apbi_lite.robot.kinematics import (
     inverse_kinematics,
+    jacobian,
     link_poses,
     on_one_torch_thread,
+    pose_error_vector,
     pose_errors,
     within_limits,
 )
@@ -50,37 +59,58 @@ from apbi_lite.robot.model import (
     fixed_offset,
     grasp_closure,
 )
-from apbi_lite.robot.water import Outcome, outcome
+from apbi_lite.robot.timing import ACCELERATION_LIMITS, VELOCITY_LIMITS, TimedPhase, time_phase
+from apbi_lite.robot.water import Outcome, PourWater, full_volume, outcome, pour_water, spill_tilt, volume_below_lip
 
 MAX_JOINT_STEP = math.radians(5.0)  # between consecutive waypoints
+MIN_CLEARANCE = 0.010  # m: to the table and the target glass, over the whole motion
+SAMPLE_RATE = 100.0  # Hz: the timed trajectory's samples (clearance, water, JSON)
 POLICY_AXES = ("x", "y", "z")
+HELD_PHASES = ("lift", "carry", "lower", "tilt", "pour", "tilt back", "raise", "return", "set down")
+LIFTED_PHASES = HELD_PHASES[1:-1]  # the held glass is clear of the table
 
 
 class UnreachablePoseError(InputError):
     """A pose the pour needs has no in-limit IK solution within 1 mm and 1 degree."""
 
 
+class CollisionError(InputError):
+    """The planned pour comes closer than ``MIN_CLEARANCE`` to the table or the target glass."""
+
+
 @dataclass(frozen=True)
 class Layout:
     """Where things stand and how the arm moves (metres, degrees, seconds)."""
 
-    target: tuple[float, float] = (0.55, 0.10)
-    source: tuple[float, float] = (0.55, -0.20)
-    table_height: float = 0.25
+    target: tuple[float, float] = (0.50, 0.10)
+    source: tuple[float, float] = (0.50, -0.20)
+    table_height: float = -0.05  # the table top, relative to the base plate
+    table_x: tuple[float, float] = (0.25, 1.05)
+    table_y: tuple[float, float] = (-0.6, 0.6)
+    fill: float = 0.25  # the source glass's water, as a fraction of its inner height
     pour_toward: int = -1
-    hold_tilt_deg: float = 115.0
+    pre_tilt_margin_deg: float = 5.0  # carried tilted this far short of the spill
+    hold_tilt_deg: float = 100.0
     reach_back: float = 0.10  # how far back along the approach the hand starts and ends
-    clearance: float = 0.02  # glass bottom above the target rim while carried
+    clearance: float = 0.03  # glass bottom above the target rim while carried
+    above: float = 0.05  # the pour pose is approached from this far above
     linear_step: float = 0.015  # waypoint spacing along straight moves
-    tilt_step_deg: float = 4.0  # waypoint spacing while tilting (mostly joints 5 and 7, with some of 2 and 3)
-    linear_speed: float = 0.2  # m/s
-    tilt_speed_deg: float = 90.0  # deg/s
+    tilt_step_deg: float = 4.0  # waypoint spacing while tilting
+    pour_rate_ml_s: float = 25.0  # the flow the tilt may push over the lip (about a 5 mm head)
     grip_time: float = 0.5
-    pour_time: float = 2.0
+    pour_time: float = 1.0  # hold at the full tilt
 
     @property
     def rim_height(self) -> float:
         return self.table_height + GLASS_HEIGHT
+
+    @property
+    def pre_tilt(self) -> float:
+        """The tilt (rad, signed like ``hold_tilt``) the glass is carried at: just short of the spill."""
+        return self.pour_toward * (spill_tilt(self.fill) - math.radians(self.pre_tilt_margin_deg))
+
+    def obstacles(self) -> tuple[Obstacle, Obstacle]:
+        return scene_obstacles(self.table_x, self.table_y, self.table_height, self.target)
 
     def policy_origin(self) -> np.ndarray:
         """World position of the policy frame's origin (policy (0, 0, 0) mm)."""
@@ -105,6 +135,10 @@ class Layout:
     def hold_tilt(self) -> float:
         return self.pour_toward * math.radians(self.hold_tilt_deg)
 
+    def centre_for_lip(self, lip: np.ndarray, tilt: float) -> np.ndarray:
+        """The glass centre that puts the lip at ``lip`` with the glass tilted ``tilt``."""
+        return lip - self.glass_rotation(tilt) @ self.lip_offset()
+
     def glass_pose(self, centre: np.ndarray, tilt: float) -> np.ndarray:
         pose = np.eye(4)
         pose[:3, :3] = self.glass_rotation(tilt)
@@ -115,32 +149,39 @@ class Layout:
 @dataclass(frozen=True)
 class _Key:
     """One key pose: glass centre (world), tilt (rad), hand back-off along the approach
-    (m), finger closure, and the phase that ends here."""
+    (m), finger closure, the phase that ends here, a fixed duration (s) for phases the
+    arm rests in, and the point the glass turns about on the way here (else it moves
+    in a straight line)."""
 
     centre: np.ndarray
     tilt: float
     back: float
     closure: float
     phase: str
-    duration: float | None = None  # fixed duration (s); else from the move's length
+    duration: float = 0.0
+    pivot: np.ndarray | None = None
 
 
 def _key_poses(layout: Layout, lip: np.ndarray) -> list[_Key]:
     grip = grasp_closure()
     start = np.array([*layout.source, layout.table_height + GLASS_HEIGHT / 2])
-    pour_centre = lip - layout.glass_rotation(layout.hold_tilt) @ layout.lip_offset()
-    carry_z = max(pour_centre[2], layout.rim_height + layout.clearance + GLASS_HEIGHT / 2)
+    pre, hold = layout.pre_tilt, layout.hold_tilt
+    at_lip = layout.centre_for_lip(lip, pre)
+    over_lip = at_lip + [0.0, 0.0, layout.above]
+    carry_z = max(over_lip[2], layout.rim_height + layout.clearance + GLASS_HEIGHT / 2)
     lifted = start + [0.0, 0.0, carry_z - start[2]]
-    tilt = layout.hold_tilt
+    held = layout.centre_for_lip(lip, hold)
     return [
         _Key(start, 0.0, layout.reach_back, 0.0, "start"),
         _Key(start, 0.0, 0.0, 0.0, "reach"),
         _Key(start, 0.0, 0.0, grip, "grasp", layout.grip_time),
         _Key(lifted, 0.0, 0.0, grip, "lift"),
-        _Key(pour_centre, 0.0, 0.0, grip, "carry"),
-        _Key(pour_centre, tilt, 0.0, grip, "tilt"),
-        _Key(pour_centre, tilt, 0.0, grip, "pour", layout.pour_time),
-        _Key(pour_centre, 0.0, 0.0, grip, "tilt back"),
+        _Key(over_lip, pre, 0.0, grip, "carry"),
+        _Key(at_lip, pre, 0.0, grip, "lower"),
+        _Key(held, hold, 0.0, grip, "tilt", pivot=lip),
+        _Key(held, hold, 0.0, grip, "pour", layout.pour_time),
+        _Key(at_lip, pre, 0.0, grip, "tilt back", pivot=lip),
+        _Key(over_lip, pre, 0.0, grip, "raise"),
         _Key(lifted, 0.0, 0.0, grip, "return"),
         _Key(start, 0.0, 0.0, grip, "set down"),
         _Key(start, 0.0, 0.0, 0.0, "release", layout.grip_time),
@@ -150,37 +191,39 @@ def _key_poses(layout: Layout, lip: np.ndarray) -> list[_Key]:
 
 @dataclass
 class Waypoints:
-    """The planned motion, one row per waypoint (world frame)."""
+    """The planned motion, one row per IK waypoint (world frame); ``durations`` holds each
+    phase's shortest allowed duration (s)."""
 
-    times: np.ndarray  # (n,) s
     phases: list[str]
     glass_centres: np.ndarray  # (n, 3)
     tilts: np.ndarray  # (n,) rad
     backs: np.ndarray  # (n,) m
     closures: np.ndarray  # (n,)
-    poured: np.ndarray  # (n,) fraction of the water poured so far
+    durations: dict[str, float] = field(default_factory=dict)
 
 
 def plan_waypoints(layout: Layout, lip: np.ndarray) -> Waypoints:
-    """Interpolate the key poses into waypoints no further apart than the layout's steps."""
+    """Interpolate the key poses into waypoints no further apart than the layout's steps;
+    moves with a pivot turn the glass about it (the lip stays put)."""
     keys = _key_poses(layout, lip)
-    rows: list[tuple] = [(0.0, keys[0].phase, keys[0].centre, keys[0].tilt, keys[0].back, keys[0].closure, 0.0)]
-    time, poured = 0.0, 0.0
+    rows: list[tuple] = [(keys[0].phase, keys[0].centre, keys[0].tilt, keys[0].back, keys[0].closure)]
+    durations = {}
     for before, after in zip(keys, keys[1:]):
         distance = max(float(np.linalg.norm(after.centre - before.centre)), abs(after.back - before.back))
         turn = abs(after.tilt - before.tilt)
         steps = max(1, math.ceil(distance / layout.linear_step), math.ceil(turn / math.radians(layout.tilt_step_deg)))
-        duration = after.duration or max(distance / layout.linear_speed, math.degrees(turn) / layout.tilt_speed_deg)
+        durations[after.phase] = after.duration
         for s in np.arange(1, steps + 1) / steps:
-            fraction = poured + s if after.phase == "pour" else poured
-            rows.append((time + s * duration, after.phase, before.centre + s * (after.centre - before.centre),
-                         before.tilt + s * (after.tilt - before.tilt), before.back + s * (after.back - before.back),
-                         before.closure + s * (after.closure - before.closure), fraction))
-        time += duration
-        poured = rows[-1][-1]
-    times, phases, centres, tilts, backs, closures, fractions = zip(*rows)
-    return Waypoints(np.array(times), list(phases), np.array(centres), np.array(tilts), np.array(backs),
-                     np.array(closures), np.array(fractions))
+            tilt = before.tilt + s * (after.tilt - before.tilt)
+            if after.pivot is not None:
+                centre = layout.centre_for_lip(after.pivot, tilt)
+            else:
+                centre = before.centre + s * (after.centre - before.centre)
+            rows.append((after.phase, centre, tilt, before.back + s * (after.back - before.back),
+                         before.closure + s * (after.closure - before.closure)))
+    phases, centres, tilts, backs, closures = zip(*rows)
+    return Waypoints(list(phases), np.array(centres), np.array(tilts), np.array(backs), np.array(closures),
+                     durations)
 
 
 def shoulder_from_world() -> np.ndarray:
@@ -201,18 +244,91 @@ def flange_targets(layout: Layout, waypoints: Waypoints) -> np.ndarray:
 
 
 @dataclass
+class Timed:
+    """The timed trajectory sampled at ``SAMPLE_RATE``: times (s), joint positions,
+    velocities and accelerations (n, 7), the phase, finger closure and hand back-off of
+    each sample."""
+
+    times: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    phases: list[str]
+    closures: np.ndarray
+    backs: np.ndarray
+    phase_timings: list[tuple[str, TimedPhase]]
+
+    @property
+    def held(self) -> np.ndarray:
+        return np.array([p in HELD_PHASES for p in self.phases])
+
+    @property
+    def lifted(self) -> np.ndarray:
+        return np.array([p in LIFTED_PHASES for p in self.phases])
+
+
+def time_waypoints(waypoints: Waypoints, q: np.ndarray, layout: Layout) -> Timed:
+    """Time every phase of the waypoints' joint path ``q`` (n, 7) rest to rest and sample
+    the whole at ``SAMPLE_RATE``. While the glass tilts toward the pour, the volume the
+    tilt brings over the lip (:func:`~apbi_lite.robot.water.volume_below_lip`) is held
+    to ``layout.pour_rate_ml_s``."""
+    phases = waypoints.phases
+    order = list(dict.fromkeys(phases[1:]))
+    rows_t, rows = [], []
+    timings = []
+    clock = 0.0
+    for phase in order:
+        idx = [i for i, p in enumerate(phases) if p == phase]
+        span = [idx[0] - 1, *idx]  # from where the previous phase left off
+        poured = None
+        if phase == "tilt":
+            water = layout.fill * full_volume()
+            poured = water - np.minimum(volume_below_lip(waypoints.tilts[span]), water)
+        timed = time_phase(q[span], waypoints.durations.get(phase, 0.0), extra=poured,
+                           extra_rate=layout.pour_rate_ml_s * 1e-6)
+        timings.append((phase, timed))
+        local = np.arange(0.0, timed.duration, 1.0 / SAMPLE_RATE)
+        fraction = local / timed.duration if timed.duration > 0 else np.zeros_like(local)
+        closure = np.interp(fraction, [0.0, 1.0], waypoints.closures[[span[0], span[-1]]])
+        back = np.interp(fraction, [0.0, 1.0], waypoints.backs[[span[0], span[-1]]])
+        rows_t.append(clock + local)
+        rows.append((timed.evaluate(local), timed.evaluate(local, 1), timed.evaluate(local, 2), [phase] * len(local),
+                     closure, back))
+        clock += timed.duration
+    last = timings[-1][1]
+    end = np.array([last.duration])
+    rows_t.append(np.array([clock]))
+    rows.append((last.evaluate(end), last.evaluate(end, 1), last.evaluate(end, 2), [order[-1]],
+                 waypoints.closures[-1:], waypoints.backs[-1:]))
+    qs, qds, qdds, labels, closures, backs = zip(*rows)
+    return Timed(np.concatenate(rows_t), np.concatenate(qs), np.concatenate(qds), np.concatenate(qdds),
+                 [p for chunk in labels for p in chunk], np.concatenate(closures), np.concatenate(backs), timings)
+
+
+@dataclass
 class PourTrajectory:
-    """A solved pour: waypoints, joint angles, their errors, and where the water lands."""
+    """A solved pour: waypoints, their joint angles and errors, the timed trajectory, the
+    clearance along it, the source glass's lip and axis at every sample, the water, and
+    where it lands."""
 
     policy: dict[str, float]
     layout: Layout
     waypoints: Waypoints
-    q: np.ndarray  # (n, 7) rad
+    q: np.ndarray  # (n, 7) rad, one row per waypoint
     position_error: np.ndarray  # (n,) m
     rotation_error: np.ndarray  # (n,) rad
-    lip: np.ndarray  # world position of the lip while pouring, from the solved joint angles
-    glass_axis: np.ndarray  # the glass axis while pouring, from the solved joint angles
+    timed: Timed
+    link_world: dict[str, np.ndarray]  # every link's world pose at every timed sample
+    clearance: Clearance
+    lips: np.ndarray  # (m, 3) the lip at every timed sample, from the joint angles
+    glass_axes: np.ndarray  # (m, 3)
+    water: PourWater
     outcome: Outcome
+
+    @property
+    def lip(self) -> np.ndarray:
+        """The lip at the full tilt (the hold), as the arm puts it."""
+        return self.lips[self.timed.phases.index("pour")]
 
     @property
     def max_joint_step(self) -> float:
@@ -220,21 +336,44 @@ class PourTrajectory:
 
     @property
     def within_limits(self) -> bool:
-        return bool(np.all(within_limits(self.q)))
+        return bool(np.all(within_limits(self.q)) and np.all(within_limits(self.timed.q)))
 
     def summary(self) -> dict:
         """The JSON-ready figures ``apbi-lite pour --json`` prints."""
+        layout = self.layout
+        worst = self.clearance.worst
         return {
             "policy": dict(self.policy),
             "waypoints": int(len(self.q)),
-            "duration_s": float(self.waypoints.times[-1]),
+            "duration_s": float(self.timed.times[-1]),
             "max_position_error_mm": float(self.position_error.max() * 1000),
             "max_rotation_error_deg": float(np.degrees(self.rotation_error.max())),
             "max_joint_step_deg": math.degrees(self.max_joint_step),
             "within_limits": self.within_limits,
-            "lip_mm": [float(v) for v in (self.lip - self.layout.policy_origin()) * 1000],
+            "lip_mm": [float(v) for v in (self.lip - layout.policy_origin()) * 1000],
             **self.outcome.to_dict(),
+            "joint_trajectory": [[float(v) for v in row] for row in self.timed.q],
+            "times_s": [float(t) for t in self.timed.times],
+            "velocity_limits_rad_s": [float(v) for v in VELOCITY_LIMITS],
+            "acceleration_limits_rad_s2": [float(v) for v in ACCELERATION_LIMITS],
+            "max_speed_share": float(np.max(np.abs(self.timed.qd) / VELOCITY_LIMITS)),
+            "max_acceleration_share": float(np.max(np.abs(self.timed.qdd) / ACCELERATION_LIMITS)),
+            "scene": scene_summary(layout),
+            "min_clearance_mm": self.clearance.min_mm,
+            "min_clearance_between": [self.clearance.part[worst], self.clearance.obstacle[worst]],
+            "poured_ml": self.water.poured_volume * 1e6,
+            "max_stream_speed_m_s": float(self.water.speed.max()),
         }
+
+
+def scene_summary(layout: Layout) -> dict:
+    """The table and both glasses in the URDF's root frame (m)."""
+    glass = {"radius": GLASS_RADIUS, "height": GLASS_HEIGHT}
+    return {
+        "table": {"top_z": layout.table_height, "x": list(layout.table_x), "y": list(layout.table_y)},
+        "target_glass": {"center": [*layout.target, layout.table_height], **glass},
+        "source_glass": {"center": [*layout.source, layout.table_height], **glass, "fill": layout.fill},
+    }
 
 
 def check_policy(policy: dict[str, float]) -> dict[str, float]:
@@ -255,13 +394,19 @@ def _describe(pose: np.ndarray) -> str:
     return "flange at ({:.3f}, {:.3f}, {:.3f}) m in the base frame".format(*world[:3, 3])
 
 
+def _name(policy: dict[str, float]) -> str:
+    return f"lip ({policy['x']:g}, {policy['y']:g}, {policy['z']:g}) mm"
+
+
 @on_one_torch_thread
-def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: int = 6, seed: int = 0) -> PourTrajectory:
-    """Solve the whole pour for ``policy`` (lip position in mm, policy frame).
+def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: int = 12, seed: int = 0) -> PourTrajectory:
+    """Solve, time and check the whole pour for ``policy`` (lip position in mm, policy frame).
 
     Raises :class:`UnreachablePoseError` if the pour pose itself, or any waypoint on every
     tracked start, has no in-limit solution within 1 mm and 1 degree, or if no track keeps
-    every joint step within 5 degrees; the message names the pose and the miss.
+    every joint step within 5 degrees; :class:`CollisionError` if the motion comes closer
+    than ``MIN_CLEARANCE`` to the table or the target glass. Each message names the pose
+    and what is in the way.
     """
     policy = check_policy(policy)
     lip = layout.lip_target(policy)
@@ -275,9 +420,8 @@ def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: in
         position, rotation = pose_errors(best, targets[pour_index])
         raise UnreachablePoseError(
             "policy",
-            f"the pour pose for lip ({policy['x']:g}, {policy['y']:g}, {policy['z']:g}) mm "
-            f"({_describe(targets[pour_index])}) is out of reach: the best in-limit IK solution misses it by "
-            f"{position * 1000:.1f} mm and {math.degrees(rotation):.1f} deg",
+            f"the pour pose for {_name(policy)} ({_describe(targets[pour_index])}) is out of reach: the best "
+            f"in-limit IK solution misses it by {position * 1000:.1f} mm and {math.degrees(rotation):.1f} deg",
         )
 
     tracks, reached = _track(targets, starts, seed)
@@ -289,22 +433,58 @@ def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: in
         step = math.degrees(np.max(np.abs(tracks[furthest, index] - tracks[furthest, index - 1])))
         raise UnreachablePoseError(
             "policy",
-            f"lip ({policy['x']:g}, {policy['y']:g}, {policy['z']:g}) mm: none of {len(tracks)} tracks gets through; "
+            f"{_name(policy)}: none of {len(tracks)} tracks gets through; "
             f"the furthest stops at waypoint {index} ({waypoints.phases[index]}, {_describe(targets[index])}), "
             f"missing it by {position * 1000:.1f} mm and {math.degrees(rotation):.1f} deg "
             f"after a {step:.1f} deg joint step",
         )
     steps = np.max(np.abs(np.diff(tracks, axis=1)), axis=(1, 2))
     q = tracks[int(np.argmin(np.where(complete, steps, np.inf)))]
+    centred = centre_in_null_space(q, targets, rest=q[0])
+    smooth = np.max(np.abs(np.diff(centred, axis=0))) <= MAX_JOINT_STEP
+    position, rotation = pose_errors(centred, targets)
+    if smooth and np.all(within_limits(centred)) and position.max() < 1e-3 and rotation.max() < math.radians(1):
+        q = centred
     position, rotation = pose_errors(q, targets)
-    glass = link_poses(q[pour_index])[GLASS_LINK]
-    lip_reached = (glass @ np.append(layout.lip_offset(), 1.0))[:3]
-    axis = glass[:3, 2]
+
+    timed = time_waypoints(waypoints, q, layout)
+    link_world = link_poses(timed.q, timed.closures)
+    found = clearance(link_world, timed.held, timed.lifted, layout.obstacles())
+    if found.min_mm < MIN_CLEARANCE * 1000:
+        worst = found.worst
+        raise CollisionError(
+            "policy",
+            f"{_name(policy)}: the pour cannot be made collision-free: at {timed.times[worst]:.2f} s "
+            f"({timed.phases[worst]}) the {found.part[worst]} comes within {found.min_mm:.1f} mm of the "
+            f"{found.obstacle[worst]} (at least {MIN_CLEARANCE * 1000:.0f} mm needed)",
+        )
+    glass = link_world[GLASS_LINK]
+    lips = (glass @ np.append(layout.lip_offset(), 1.0))[:, :3]
+    axes = glass[:, :3, 2]
+    water = pour_water(timed.times, lips, axes, layout.fill, layout.target, layout.rim_height)
     return PourTrajectory(
         policy=policy, layout=layout, waypoints=waypoints, q=q, position_error=position, rotation_error=rotation,
-        lip=lip_reached, glass_axis=axis,
-        outcome=outcome(lip_reached, axis, np.array(layout.target), layout.rim_height),
+        timed=timed, link_world=link_world, clearance=found, lips=lips, glass_axes=axes, water=water,
+        outcome=outcome(water),
     )
+
+
+def centre_in_null_space(q: np.ndarray, targets: np.ndarray, rest: np.ndarray, *, iterations: int = 40,
+                         gain: float = 0.3, damping: float = 1e-3) -> np.ndarray:
+    """Pull every configuration of ``q`` (n, 7) toward the posture ``rest`` (7,) without
+    moving its flange off ``targets`` (n, 4, 4): repeated steps
+    dq = J+ e + (I - J+ J) gain (rest - q), the damped pseudo-inverse step plus the part of
+    a pull toward ``rest`` that the flange does not feel (the arm's null space, one
+    dimension for 7 joints and a 6-D pose). Clipped to the joint limits."""
+    q = np.array(q, dtype=float)
+    for _ in range(iterations):
+        jac = jacobian(q)
+        pinv = np.swapaxes(jac, 1, 2) @ np.linalg.inv(jac @ np.swapaxes(jac, 1, 2) + damping**2 * np.eye(6))
+        null = np.eye(7) - pinv @ jac
+        error = pose_error_vector(q, targets)
+        step = (pinv @ error[..., None])[..., 0] + (null @ (gain * (rest - q))[..., None])[..., 0]
+        q = np.clip(q + step, JOINT_LIMITS[:, 0], JOINT_LIMITS[:, 1])
+    return q
 
 
 def _track(targets: np.ndarray, starts: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
