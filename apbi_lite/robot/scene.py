@@ -19,20 +19,18 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from apbi_lite.robot.kinematics import link_poses, on_one_torch_thread
-from apbi_lite.robot.model import FLANGE_LINK, GLASS_HEIGHT, GLASS_LINK, GLASS_RADIUS, fixed_offset, link_shapes
-from apbi_lite.robot.trajectory import PourTrajectory
-from apbi_lite.robot.water import INNER_RADIUS, stream_points, stream_velocity
+from apbi_lite.robot.kinematics import on_one_torch_thread
+from apbi_lite.robot.model import GLASS_HEIGHT, GLASS_LINK, GLASS_RADIUS, link_shapes
+from apbi_lite.robot.trajectory import Layout, PourTrajectory
+from apbi_lite.robot.water import INNER_HEIGHT, INNER_RADIUS, full_volume, stream_points
 
 if TYPE_CHECKING:
     import meshcat
 
     from apbi_lite.task import Task
 
-FPS = 30
-FILL = 0.8  # the full glass's water, as a fraction of its height
-TABLE_SIZE = (0.8, 1.2, 0.04)  # the table stands in front of the arm's pedestal
-TABLE_CENTRE = (0.6, 0.0)
+FPS = 8  # key frames per second of the animation (the viewer interpolates between them)
+DROPS = 8  # spheres drawn along the stream
 TABLE_HEIGHT_ABOVE_FLOOR = 0.75
 HIDDEN = 1e-4  # meshcat cannot hide by animation: shrink to (almost) nothing instead
 SENSOR_COLOURS = (0xD62728, 0x1F77B4, 0x2CA02C, 0x9467BD)  # main (the demonstrator), observers 1-3
@@ -116,17 +114,21 @@ def _add_robot(vis: meshcat.Visualizer) -> list[str]:
     return links
 
 
-def _add_furniture(vis: meshcat.Visualizer, table_top: float) -> None:
-    """The table (top at ``table_top``, with legs) and the pedestal under the arm's base."""
+def _add_furniture(vis: meshcat.Visualizer, layout: Layout) -> None:
+    """The table (its top at ``layout.table_height``, with legs) and the pedestal under the
+    arm's base."""
     import meshcat.geometry as g
 
     wood, steel = g.MeshLambertMaterial(color=0xB08A5A), g.MeshLambertMaterial(color=0x5A5E66)
-    floor = table_top - TABLE_HEIGHT_ABOVE_FLOOR
-    vis["table"]["top"].set_object(g.Box(list(TABLE_SIZE)), wood)
-    vis["table"]["top"].set_transform(_translation([*TABLE_CENTRE, table_top - TABLE_SIZE[2] / 2]))
-    leg = TABLE_HEIGHT_ABOVE_FLOOR - TABLE_SIZE[2]
+    top = layout.table_height
+    floor = top - TABLE_HEIGHT_ABOVE_FLOOR
+    size = (layout.table_x[1] - layout.table_x[0], layout.table_y[1] - layout.table_y[0], 0.04)
+    centre = (sum(layout.table_x) / 2, sum(layout.table_y) / 2)
+    vis["table"]["top"].set_object(g.Box(list(size)), wood)
+    vis["table"]["top"].set_transform(_translation([*centre, top - size[2] / 2]))
+    leg = TABLE_HEIGHT_ABOVE_FLOOR - size[2]
     for i, (sx, sy) in enumerate(((-1, -1), (-1, 1), (1, -1), (1, 1))):
-        corner = [TABLE_CENTRE[0] + sx * (TABLE_SIZE[0] / 2 - 0.04), TABLE_CENTRE[1] + sy * (TABLE_SIZE[1] / 2 - 0.04)]
+        corner = [centre[0] + sx * (size[0] / 2 - 0.04), centre[1] + sy * (size[1] / 2 - 0.04)]
         vis["table"][f"leg{i}"].set_object(g.Box([0.04, 0.04, leg]), wood)
         vis["table"][f"leg{i}"].set_transform(_translation([*corner, floor + leg / 2]))
     vis["pedestal"].set_object(g.Box([0.3, 0.3, -floor]), steel)
@@ -135,19 +137,18 @@ def _add_furniture(vis: meshcat.Visualizer, table_top: float) -> None:
 
 def _add_glass(vis: meshcat.Visualizer, name: str, fill: float) -> None:
     """A glass (frame at mid-height on its axis) with a water column whose height is the
-    ``level`` node's z scale: 1 = ``FILL`` of the glass."""
+    ``level`` node's z scale: 1 = the glass's inner height."""
     import meshcat.geometry as g
 
     glass = vis[name]
     glass["shell"].set_object(g.Cylinder(GLASS_HEIGHT, GLASS_RADIUS),
                               g.MeshPhongMaterial(color=0xC8D2DC, opacity=0.35, depthWrite=False))
     glass["shell"].set_transform(_rotation_y_to_z())
-    column = FILL * GLASS_HEIGHT
     level = glass["level"]
     level.set_transform(_translation([0.0, 0.0, -GLASS_HEIGHT / 2 + 0.002]))
-    level["water"].set_object(g.Cylinder(column, INNER_RADIUS - 0.001),
+    level["water"].set_object(g.Cylinder(INNER_HEIGHT, INNER_RADIUS - 0.001),
                               g.MeshLambertMaterial(color=0x1565C0, opacity=0.85))
-    level["water"].set_transform(_translation([0.0, 0.0, column / 2]) @ _rotation_y_to_z())
+    level["water"].set_transform(_translation([0.0, 0.0, INNER_HEIGHT / 2]) @ _rotation_y_to_z())
     level.set_property("scale", [1.0, 1.0, max(fill, HIDDEN)])
 
 
@@ -179,26 +180,18 @@ def _add_policy_frame(vis: meshcat.Visualizer, task: Task, origin: np.ndarray, l
     vis["policy"]["pour point"].set_transform(_translation(lip))
 
 
-def _add_stream(vis: meshcat.Visualizer, trajectory: PourTrajectory) -> np.ndarray | None:
-    """Drops along the stream, under one node shown only while pouring; if the water misses
-    the glass it runs on to the table, where a puddle grows. Returns the puddle's centre."""
+def _add_stream(vis: meshcat.Visualizer) -> None:
+    """Drops along the stream (moved every frame while water runs, hidden otherwise) and
+    a puddle on the table for water that misses (grown with the missed volume)."""
     import meshcat.geometry as g
 
-    layout, outcome = trajectory.layout, trajectory.outcome
-    floor = layout.rim_height if outcome.lands_in_glass else layout.table_height
-    points = stream_points(trajectory.lip, stream_velocity(trajectory.glass_axis), floor, count=14)
     material = g.MeshLambertMaterial(color=0x1565C0, opacity=0.9)
-    for i, point in enumerate(points):
+    for i in range(DROPS):
         vis["stream"][str(i)].set_object(g.Sphere(0.004), material)
-        vis["stream"][str(i)].set_transform(_translation(point))
     vis["stream"].set_property("scale", [HIDDEN] * 3)
-    if outcome.lands_in_glass:
-        return None
     vis["puddle"]["water"].set_object(g.Cylinder(0.002, 0.06), material)
     vis["puddle"]["water"].set_transform(_rotation_y_to_z())
-    vis["puddle"].set_transform(_translation([points[-1][0], points[-1][1], layout.table_height + 0.001]))
     vis["puddle"].set_property("scale", [HIDDEN] * 3)
-    return points[-1]
 
 
 def _set_camera(vis: meshcat.Visualizer, scene: meshcat.Visualizer, look_at: np.ndarray) -> None:
@@ -215,48 +208,56 @@ def _set_camera(vis: meshcat.Visualizer, scene: meshcat.Visualizer, look_at: np.
 
 @on_one_torch_thread
 def draw_pour(vis: meshcat.Visualizer, trajectory: PourTrajectory, task: Task) -> None:
-    """Draw the pour into ``vis`` and attach its animation (looping)."""
+    """Draw the pour into ``vis`` and attach its animation (looping), key frames at
+    ``FPS`` from the timed trajectory's samples."""
     import meshcat.animation as animation
 
-    layout, waypoints = trajectory.layout, trajectory.waypoints
+    layout, timed, water = trajectory.layout, trajectory.timed, trajectory.water
     scene = vis["pour"]
-    _add_furniture(scene, layout.table_height)
+    _add_furniture(scene, layout)
     links = _add_robot(scene)
-    _add_glass(scene, "source", 1.0)
+    _add_glass(scene, "source", layout.fill)
     _add_glass(scene, "target", 0.0)
+    standing = _translation([*layout.source, layout.table_height + GLASS_HEIGHT / 2])
     scene["target"].set_transform(_translation([*layout.target, layout.table_height + GLASS_HEIGHT / 2]))
     origin = layout.policy_origin()
     _add_sensors(scene, task, origin)
     _add_policy_frame(scene, task, origin, layout.lip_target(trajectory.policy))
-    puddle = _add_stream(scene, trajectory)
-    _set_camera(vis, scene, np.array([0.5, 0.0, layout.table_height + 0.18]))
+    _add_stream(scene)
+    _set_camera(vis, scene, np.array([0.45, 0.0, layout.table_height + 0.2]))
 
-    poses = link_poses(trajectory.q, waypoints.closures)
-    # the glass sits at the grasp point, pushed out along the approach while the hand is backed off
-    back = np.tile(np.eye(4), (len(waypoints.backs), 1, 1))
-    back[:, 2, 3] = waypoints.backs
-    glass = poses[FLANGE_LINK] @ back @ fixed_offset(GLASS_LINK)
-    inside = trajectory.outcome.lands_in_glass
-    pour = [i for i, phase in enumerate(waypoints.phases) if phase == "pour"]
+    poses = trajectory.link_world
+    held = timed.held
+    glass = np.where(held[:, None, None], poses[GLASS_LINK], standing)
+    missed = np.cumsum(np.where(water.inside, 0.0, water.poured))
+    missed_at = water.landing[~water.inside & (water.poured > 0)]
+    if len(missed_at):
+        scene["puddle"].set_transform(_translation([*missed_at.mean(axis=0)[:2], layout.table_height + 0.001]))
     for link in links:
         scene["robot"][link].set_transform(poses[link][0])
     scene["source"].set_transform(glass[0])
 
     anim = animation.Animation(default_framerate=FPS)
-    for i, time in enumerate(waypoints.times):
-        frame = anim.at_frame(scene, time * FPS)
+    step = max(1, int(round(1.0 / (FPS * np.diff(timed.times[:2])[0]))))
+    frames = np.r_[np.arange(0, len(timed.times), step), len(timed.times) - 1]
+    for frame_index, i in enumerate(frames):
+        frame = anim.at_frame(scene, frame_index)
         for link in links:
             frame["robot"][link].set_transform(poses[link][i])
         frame["source"].set_transform(glass[i])
-        left = 1.0 - waypoints.poured[i]
-        frame["source"]["level"].set_property("scale", "vector3", [1.0, 1.0, max(left, HIDDEN)])
+        frame["source"]["level"].set_property("scale", "vector3",
+                                              [1.0, 1.0, max(water.remaining[i] / full_volume(), HIDDEN)])
         frame["target"]["level"].set_property("scale", "vector3",
-                                              [1.0, 1.0, max(waypoints.poured[i] if inside else 0, HIDDEN)])
-        if puddle is not None:
-            frame["puddle"].set_property("scale", "vector3", [max(waypoints.poured[i], HIDDEN)] * 2 + [1.0])
-    start, end = waypoints.times[pour[0] - 1], waypoints.times[pour[-1]]
-    for time, scale in ((start, HIDDEN), (start + 0.05, 1.0), (end, 1.0), (end + 0.05, HIDDEN)):
-        anim.at_frame(scene, time * FPS)["stream"].set_property("scale", "vector3", [scale] * 3)
+                                              [1.0, 1.0, max(water.in_target[i] / full_volume(), HIDDEN)])
+        running = water.flow[i] > 0 or water.flow[min(i + step, len(timed.times) - 1)] > 0
+        frame["stream"].set_property("scale", "vector3", [1.0 if running else HIDDEN] * 3)
+        if running:
+            floor = layout.rim_height if water.inside[i] else layout.table_height
+            for k, point in enumerate(stream_points(water.lips[i], water.velocity[i], floor, DROPS)):
+                frame["stream"][str(k)].set_transform(_translation(point))
+        if len(missed_at):
+            frame["puddle"].set_property("scale", "vector3",
+                                         [max(min(1.0, 5 * missed[i] / full_volume()), HIDDEN)] * 2 + [1.0])
     vis.set_animation(anim, play=True, repetitions=1000)
 
 

@@ -287,7 +287,8 @@ def time_waypoints(waypoints: Waypoints, q: np.ndarray, layout: Layout) -> Timed
         timed = time_phase(q[span], waypoints.durations.get(phase, 0.0), extra=poured,
                            extra_rate=layout.pour_rate_ml_s * 1e-6)
         timings.append((phase, timed))
-        local = np.arange(0.0, timed.duration, 1.0 / SAMPLE_RATE)
+        count = max(1, math.ceil(timed.duration * SAMPLE_RATE))
+        local = np.arange(count) * (timed.duration / count)  # evenly, at least SAMPLE_RATE, no sliver at the end
         fraction = local / timed.duration if timed.duration > 0 else np.zeros_like(local)
         closure = np.interp(fraction, [0.0, 1.0], waypoints.closures[[span[0], span[-1]]])
         back = np.interp(fraction, [0.0, 1.0], waypoints.backs[[span[0], span[-1]]])
@@ -447,8 +448,12 @@ def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: in
         q = centred
     position, rotation = pose_errors(q, targets)
 
-    timed = time_waypoints(waypoints, q, layout)
-    link_world = link_poses(timed.q, timed.closures)
+    timed, link_world, lips, axes, water = _time_and_pour(policy, layout, waypoints, q)
+    limit = layout.pour_rate_ml_s * 1e-6
+    if water.peak_flow() > limit:  # toppra bounds the planned volume between waypoints; the arm's is steeper
+        tilting = dict(timed.phase_timings)["tilt"].duration * water.peak_flow() / limit * 1.02
+        waypoints.durations["tilt"] = tilting
+        timed, link_world, lips, axes, water = _time_and_pour(policy, layout, waypoints, q)
     found = clearance(link_world, timed.held, timed.lifted, layout.obstacles())
     if found.min_mm < MIN_CLEARANCE * 1000:
         worst = found.worst
@@ -458,15 +463,25 @@ def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: in
             f"({timed.phases[worst]}) the {found.part[worst]} comes within {found.min_mm:.1f} mm of the "
             f"{found.obstacle[worst]} (at least {MIN_CLEARANCE * 1000:.0f} mm needed)",
         )
-    glass = link_world[GLASS_LINK]
-    lips = (glass @ np.append(layout.lip_offset(), 1.0))[:, :3]
-    axes = glass[:, :3, 2]
-    water = pour_water(timed.times, lips, axes, layout.fill, layout.target, layout.rim_height)
     return PourTrajectory(
         policy=policy, layout=layout, waypoints=waypoints, q=q, position_error=position, rotation_error=rotation,
         timed=timed, link_world=link_world, clearance=found, lips=lips, glass_axes=axes, water=water,
         outcome=outcome(water),
     )
+
+
+def _time_and_pour(policy: dict[str, float], layout: Layout, waypoints: Waypoints, q: np.ndarray):
+    """Time the joint path, place every link at every sample, and run the water model."""
+    try:
+        timed = time_waypoints(waypoints, q, layout)
+    except RuntimeError as exc:
+        raise UnreachablePoseError("policy", f"{_name(policy)}: {exc}") from None
+    link_world = link_poses(timed.q, timed.closures)
+    glass = link_world[GLASS_LINK]
+    lips = (glass @ np.append(layout.lip_offset(), 1.0))[:, :3]
+    axes = glass[:, :3, 2]
+    water = pour_water(timed.times, lips, axes, layout.fill, layout.target, layout.rim_height)
+    return timed, link_world, lips, axes, water
 
 
 def centre_in_null_space(q: np.ndarray, targets: np.ndarray, rest: np.ndarray, *, iterations: int = 40,

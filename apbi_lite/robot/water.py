@@ -124,6 +124,12 @@ class PourWater:
     def poured_volume(self) -> float:
         return float(self.poured.sum())
 
+    def peak_flow(self, window: float = 0.1) -> float:
+        """The largest flow over the lip (m^3/s), averaged over ``window`` seconds."""
+        dt = float(np.median(np.diff(self.times)))
+        k = max(1, int(round(window / dt)))
+        return float(np.convolve(self.poured, np.ones(k), "valid").max() / (k * dt))
+
     @property
     def landed_share(self) -> float:
         """The share of the poured volume that lands inside the target's opening."""

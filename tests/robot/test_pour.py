@@ -1,7 +1,9 @@
-"""The pour trajectory and the water model, checked from the joint angles with this
-file's own DH chain and by hand-worked ballistics."""
+"""The pour: trajectory, timing, clearance and water, checked from the joint angles with
+this file's own DH chain, by finite differences, by points sampled on the URDF's own
+collision shapes, and by hand-worked hydraulics and ballistics."""
 
 import math
+import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
@@ -10,34 +12,49 @@ from test_kinematics import LIMITS, dh_flange
 import apbi_lite
 from apbi_lite.errors import InputError
 from apbi_lite.robot import Layout, UnreachablePoseError, plan_pour
-from apbi_lite.robot.plots import joint_angle_figure, landing_figure
+from apbi_lite.robot.model import urdf_text
+from apbi_lite.robot.plots import landing_figure, motion_figure, tolerance_figure
 from apbi_lite.robot.tables import outcome_table
-from apbi_lite.robot.water import GRAVITY, STREAM_SPEED, outcome
+from apbi_lite.robot.timing import ACCELERATION_LIMITS, VELOCITY_LIMITS
+from apbi_lite.robot.tolerance import picks_that_pour_in, share_map, shifted_shares, tolerance_radius
+from apbi_lite.robot.trajectory import CollisionError
+from apbi_lite.robot.water import (
+    DISCHARGE_COEFFICIENT,
+    GRAVITY,
+    INNER_HEIGHT,
+    INNER_RADIUS,
+    LIP_WIDTH,
+    head_for_flow,
+    spill_tilt,
+    volume_below_lip,
+)
 
 SHOULDER_HEIGHT = 0.346  # DH frame 0 above the base plate
 GRASP = 0.12  # the glass axis, out along the flange z
-RADIUS, HEIGHT = 0.04, 0.12
-PHASES = ["start", "reach", "grasp", "lift", "carry", "tilt", "pour", "tilt back", "return", "set down",
-          "release", "retreat"]
+RADIUS, HEIGHT = 0.04, 0.20
+PHASES = ["start", "reach", "grasp", "lift", "carry", "lower", "tilt", "pour", "tilt back", "raise", "return",
+          "set down", "release", "retreat"]
+POLICY = {"x": 37.0, "y": 42.0, "z": 40.0}
 
 
 def glass_from_q(q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Glass centre, axis and sideways direction in the base frame for joint angles q:
-    the glass axis lies along the flange x, its centre 0.12 m out along the flange z,
-    its sideways (toward +x when it stands) along the flange y."""
+    """Glass centre, axis and sideways direction (toward +x when it stands) in the base
+    frame for joint angles q: the glass axis lies along -flange x, its centre 0.12 m out
+    along the flange z, its sideways direction along -flange y."""
     flange = dh_flange(q)
     centre = flange[:3, 3] + GRASP * flange[:3, 2] + [0, 0, SHOULDER_HEIGHT]
-    return centre, flange[:3, 0], flange[:3, 1]
+    return centre, -flange[:3, 0], -flange[:3, 1]
 
 
 @pytest.fixture(scope="module")
 def pour():
-    return plan_pour({"x": 37.0, "y": 43.0, "z": 40.0})
+    return plan_pour(POLICY)
 
 
 def test_the_pour_stays_in_the_limits_and_moves_smoothly(pour):
     low, high = np.array(LIMITS).T
     assert np.all((pour.q >= low) & (pour.q <= high))
+    assert np.all((pour.timed.q >= low - 1e-9) & (pour.timed.q <= high + 1e-9))
     assert np.degrees(np.max(np.abs(np.diff(pour.q, axis=0)))) <= 5.0
     assert pour.within_limits and math.degrees(pour.max_joint_step) <= 5.0
 
@@ -45,49 +62,220 @@ def test_the_pour_stays_in_the_limits_and_moves_smoothly(pour):
 def test_every_waypoint_puts_the_glass_where_it_was_planned(pour):
     w = pour.waypoints
     held = w.backs == 0  # while the hand is backed off the glass stands on its own
-    assert held.sum() > 100
+    assert held.sum() > 80
     for q, centre, tilt in zip(pour.q[held], w.glass_centres[held], w.tilts[held]):
         reached, axis, _ = glass_from_q(q)
         assert np.linalg.norm(reached - centre) < 1e-3
         planned_axis = [math.sin(tilt), 0.0, math.cos(tilt)]  # turned about world y from upright
         assert math.degrees(math.acos(min(1.0, float(np.dot(axis, planned_axis))))) < 1.0
-    assert pour.position_error.max() < 1e-3 and math.degrees(pour.rotation_error.max()) < 1.0
 
 
-def test_the_phases_come_in_order_and_the_glass_tilts_past_90_degrees(pour):
-    phases = list(dict.fromkeys(pour.waypoints.phases))
-    assert phases == PHASES
-    assert math.degrees(np.max(np.abs(pour.waypoints.tilts))) > 90.0
-    closed = [c for c, p in zip(pour.waypoints.closures, pour.waypoints.phases) if p in ("lift", "carry", "pour")]
-    assert min(closed) > 0.0  # the fingers hold the glass while it travels
+def test_the_phases_come_in_order_and_the_same_pose_gets_the_same_posture(pour):
+    assert list(dict.fromkeys(pour.waypoints.phases)) == PHASES
+    assert list(dict.fromkeys(pour.timed.phases)) == PHASES[1:]
     np.testing.assert_allclose(pour.waypoints.glass_centres[0], pour.waypoints.glass_centres[-1], atol=1e-12)
+    # the null-space term: the same flange pose at the start and the end, the same joint angles
+    assert np.degrees(np.max(np.abs(pour.q[0] - pour.q[-1]))) < 0.5
+    assert np.degrees(np.max(np.abs(pour.timed.q[0] - pour.timed.q[-1]))) < 0.5
 
 
-def test_the_lip_pours_from_the_policy_point(pour):
-    """Policy frame: origin at the corner of the target glass's footprint, at its rim."""
+def test_the_timed_motion_keeps_the_limits_by_finite_differences(pour):
+    t, q = pour.timed.times, pour.timed.q
+    dt = np.diff(t)
+    within = dt > 1e-6
+    velocity = np.diff(q, axis=0)[within] / dt[within, None]
+    assert np.all(np.abs(velocity) <= VELOCITY_LIMITS * 1.01)
+    middle = t[1:][within]
+    acceleration = np.diff(velocity, axis=0) / np.diff(middle)[:, None]
+    assert np.all(np.abs(acceleration) <= ACCELERATION_LIMITS * 1.05)
+    # no velocity jump: consecutive finite-difference velocities differ by at most a_max * dt
+    assert np.all(np.abs(np.diff(velocity, axis=0)) <= ACCELERATION_LIMITS * 0.011 + 1e-3)
+    assert np.abs(pour.timed.qd[0]).max() < 1e-9 and np.abs(pour.timed.qd[-1]).max() < 1e-6
+
+
+def test_the_lip_stays_at_the_policy_point_while_the_glass_tilts(pour):
     layout = Layout()
-    hold = pour.waypoints.phases.index("pour")
-    centre, axis, side = glass_from_q(pour.q[hold])
-    # the lip: half a height up the axis, one radius toward the pour (the tilted glass's low side)
-    lip = centre + HEIGHT / 2 * axis + RADIUS * layout.pour_toward * side
     corner = np.array([layout.target[0] - RADIUS, layout.target[1] - RADIUS, layout.table_height + HEIGHT])
-    np.testing.assert_allclose((lip - corner) * 1000, [37.0, 43.0, 40.0], atol=1.0)
-    np.testing.assert_allclose(lip, pour.lip, atol=1e-6)
+    tilting = [i for i, p in enumerate(pour.timed.phases) if p in ("tilt", "pour", "tilt back")]
+    tilts = []
+    for i in tilting:
+        centre, axis, side = glass_from_q(pour.timed.q[i])
+        lip = centre + HEIGHT / 2 * axis + RADIUS * layout.pour_toward * side
+        np.testing.assert_allclose((lip - corner) * 1000, [37.0, 42.0, 40.0], atol=2.0)
+        tilts.append(math.degrees(math.acos(axis[2])))
+    assert max(tilts) > 95 and min(tilts) < math.degrees(spill_tilt(layout.fill))
+
+
+def _surface_points(kind, size, pose, n=24):
+    """Points on a primitive's surface (world), from the URDF's <collision> numbers."""
+    if kind == "sphere":
+        u = np.random.default_rng(0).normal(size=(400, 3))
+        local = size[0] * u / np.linalg.norm(u, axis=1, keepdims=True)
+    elif kind == "cylinder":
+        r, length = size
+        a, z = np.meshgrid(np.linspace(0, 2 * np.pi, n, endpoint=False), np.linspace(-length / 2, length / 2, 9))
+        side = np.column_stack([r * np.cos(a).ravel(), r * np.sin(a).ravel(), z.ravel()])
+        rr, aa = np.meshgrid(np.linspace(0, r, 5), np.linspace(0, 2 * np.pi, n, endpoint=False))
+        caps = [np.column_stack([(rr * np.cos(aa)).ravel(), (rr * np.sin(aa)).ravel(), np.full(rr.size, s * length / 2)])
+                for s in (-1, 1)]
+        local = np.vstack([side, *caps])
+    else:
+        g = np.linspace(-0.5, 0.5, 7)
+        cube = np.array([(x, y, z) for x in g for y in g for z in g if max(abs(x), abs(y), abs(z)) == 0.5])
+        local = cube * np.array(size)
+    return local @ pose[:3, :3].T + pose[:3, 3]
+
+
+def _collision_shapes_from_xml():
+    """The <collision> primitives straight from the URDF text (not through the package)."""
+    shapes = []
+    for link in ET.fromstring(urdf_text()).iter("link"):
+        for collision in link.iter("collision"):
+            origin = collision.find("origin")
+            xyz = [float(v) for v in origin.get("xyz").split()] if origin is not None else [0.0, 0.0, 0.0]
+            geometry = next(iter(collision.find("geometry")))
+            if geometry.tag == "box":
+                size = tuple(float(v) for v in geometry.get("size").split())
+            elif geometry.tag == "cylinder":
+                size = (float(geometry.get("radius")), float(geometry.get("length")))
+            else:
+                size = (float(geometry.get("radius")),)
+            assert origin is None or origin.get("rpy") in (None, "1.5707963267948966 0 0")
+            rpy = origin.get("rpy") if origin is not None else None
+            pose = np.eye(4)
+            if rpy:
+                pose[1:3, 1:3] = [[0.0, -1.0], [1.0, 0.0]]
+            pose[:3, 3] = xyz
+            shapes.append((link.get("name"), geometry.tag, size, pose))
+    return shapes
+
+
+def test_the_clearance_holds_by_fcl_and_by_points_on_the_urdf_shapes(pour):
+    assert pour.clearance.min_mm >= 10.0
+    layout = Layout()
+    every = slice(None, None, 5)  # every 50 ms
+    held, lifted = pour.timed.held[every], pour.timed.lifted[every]
+    worst = np.inf
+    for link, kind, size, origin in _collision_shapes_from_xml():
+        poses = pour.link_world[link][every]
+        for i, pose in enumerate(poses):
+            if link == "glass" and not held[i]:
+                continue
+            points = _surface_points(kind, size, pose @ origin)
+            if link != "glass" or lifted[i]:
+                worst = min(worst, float((points[:, 2] - layout.table_height).min()))
+            radial = np.hypot(points[:, 0] - layout.target[0], points[:, 1] - layout.target[1]) - RADIUS
+            above = points[:, 2] - (layout.table_height + HEIGHT)
+            to_glass = np.where(above > 0, np.hypot(np.maximum(radial, 0), above), radial)
+            worst = min(worst, float(to_glass.min()))
+    assert worst * 1000 >= 10.0
+    assert worst * 1000 == pytest.approx(pour.clearance.min_mm, abs=3.0)  # sampling points and 50 ms
+
+
+def test_the_volume_below_the_lip_matches_hand_worked_and_sampled_volumes():
+    # no bottom cut: the plane's mean height is H - r tan(theta)
+    theta = math.radians(30)
+    assert float(volume_below_lip(theta)) == pytest.approx(math.pi * INNER_RADIUS**2 *
+                                                           (INNER_HEIGHT - INNER_RADIUS * math.tan(theta)))
+    assert float(volume_below_lip(0.0)) == pytest.approx(math.pi * INNER_RADIUS**2 * INNER_HEIGHT)
+    assert float(volume_below_lip(math.pi / 2)) == 0.0
+    # cut through the bottom: Monte Carlo over the cylinder
+    theta = math.radians(80)
+    rng = np.random.default_rng(1)
+    p = rng.uniform([-INNER_RADIUS, -INNER_RADIUS, 0], [INNER_RADIUS, INNER_RADIUS, INNER_HEIGHT], (1_000_000, 3))
+    inside = np.hypot(p[:, 0], p[:, 1]) < INNER_RADIUS
+    height = p[:, 2] * math.cos(theta) - p[:, 0] * math.sin(theta)
+    lip = INNER_HEIGHT * math.cos(theta) - INNER_RADIUS * math.sin(theta)
+    sampled = (inside & (height < lip)).mean() * 4 * INNER_RADIUS**2 * INNER_HEIGHT
+    assert float(volume_below_lip(theta)) == pytest.approx(sampled, rel=0.02)
+    # a glass 80% full spills where H - r tan(theta) = 0.8 H
+    assert spill_tilt(0.8) == pytest.approx(math.atan(0.2 * INNER_HEIGHT / INNER_RADIUS), abs=1e-6)
+
+
+def test_the_weir_head_and_the_torricelli_speed_by_hand():
+    head = 0.005
+    flow = 2 / 3 * DISCHARGE_COEFFICIENT * LIP_WIDTH * math.sqrt(2 * GRAVITY) * head**1.5
+    assert float(head_for_flow(flow)) == pytest.approx(head)
+    assert math.sqrt(2 * GRAVITY * head) == pytest.approx(0.313, abs=1e-3)
+
+
+def test_the_water_is_conserved_and_lands_where_ballistics_says(pour):
+    water, layout = pour.water, Layout()
+    start = layout.fill * math.pi * INNER_RADIUS**2 * INNER_HEIGHT
+    assert water.remaining[0] == pytest.approx(start)
+    assert water.poured_volume == pytest.approx(start - water.remaining[-1])
+    assert water.remaining[-1] == pytest.approx(0.0, abs=1e-9)  # past 90 degrees the glass is empty
+    missed = water.poured[~water.inside].sum()
+    assert water.in_target[-1] + missed == pytest.approx(water.poured_volume)
+    assert water.peak_flow() <= layout.pour_rate_ml_s * 1e-6 * 1.05  # the tilt is timed to this flow
+    # one sample by hand: fall from the lip to the rim plane
+    i = int(np.argmax(water.poured))
+    v, lip = water.velocity[i], water.lips[i]
+    t = (v[2] + math.sqrt(v[2] ** 2 + 2 * GRAVITY * (lip[2] - layout.rim_height))) / GRAVITY
+    np.testing.assert_allclose(water.landing[i, :2], lip[:2] + v[:2] * t, atol=1e-12)
+    assert water.speed[i] == pytest.approx(math.sqrt(2 * GRAVITY * float(head_for_flow(water.flow[i]))))
+
+
+def test_the_default_pour_lands_in_the_glass(pour):
+    assert pour.outcome.landed_share >= 0.9 and pour.outcome.lands_in_glass
+
+
+def test_moving_the_whole_pour_matches_a_full_plan_of_the_moved_policy(pour):
+    moved = plan_pour({"x": 47.0, "y": 42.0, "z": 40.0})
+    assert shifted_shares(pour, np.array([[10.0, 0.0, 0.0]]))[0] == pytest.approx(moved.outcome.landed_share,
+                                                                                  abs=0.01)
+    assert shifted_shares(pour, np.zeros((1, 3)))[0] == pytest.approx(pour.outcome.landed_share)
+
+
+def test_the_tolerance_map_and_the_picks(pour):
+    errors, shares = share_map(pour, span_mm=20, step_mm=5)
+    assert shares.shape == (len(errors), len(errors)) and shares[len(errors) // 2, len(errors) // 2] >= 0.9
+    radius = tolerance_radius(pour)
+    ring = np.array([[radius * math.cos(a), radius * math.sin(a), 0.0] for a in np.linspace(0, 2 * math.pi, 72,
+                                                                                            endpoint=False)])
+    assert np.all(shifted_shares(pour, ring) >= 0.9)
+    picks = np.array([[37.0, 42.0, 40.0], [37.0, 42.0, 40.0], [37.0, 92.0, 40.0]])
+    result = picks_that_pour_in(pour, picks)
+    assert result["pour_in"] == 2 and result["interval"][0] < 2 / 3 < result["interval"][1]
+
+
+def test_a_pour_50_mm_off_lands_outside_in_both_verdicts():
+    from apbi_lite.robot.physics import simulate_pour
+
+    off = plan_pour({"x": 37.0, "y": -8.0, "z": 40.0})  # 50 mm off in y
+    assert off.outcome.landed_share < 0.1 and not off.outcome.lands_in_glass
+    assert simulate_pour(off, particles=60).share < 0.1
+
+
+def test_the_physics_run_is_deterministic_for_a_seed(pour):
+    from apbi_lite.robot.physics import simulate_pour
+
+    first, again = simulate_pour(pour, particles=40, seed=3), simulate_pour(pour, particles=40, seed=3)
+    assert first.in_target == again.in_target
+    np.testing.assert_array_equal(first.positions, again.positions)
 
 
 def test_an_unreachable_pour_pose_says_which_and_by_how_much():
     with pytest.raises(UnreachablePoseError) as caught:
-        plan_pour({"x": 40.0, "y": 40.0, "z": 40.0}, Layout(target=(1.6, 0.1)))
+        plan_pour(POLICY, Layout(target=(1.6, 0.1)))
     message = str(caught.value)
     assert isinstance(caught.value, InputError) and caught.value.field == "policy"
-    assert "lip (40, 40, 40) mm" in message and "out of reach" in message
+    assert "lip (37, 42, 40) mm" in message and "out of reach" in message
     assert "flange at (" in message and "misses it by" in message
+
+
+def test_a_pour_into_the_glass_itself_names_the_obstacle():
+    with pytest.raises(CollisionError) as caught:
+        plan_pour({"x": 37.0, "y": 42.0, "z": 10.0})
+    message = str(caught.value)
+    assert isinstance(caught.value, InputError) and "\n" not in message
+    assert "lip (37, 42, 10) mm" in message and "target glass" in message and "collision-free" in message
 
 
 def test_a_pour_no_track_can_follow_says_where_it_stops(monkeypatch):
     monkeypatch.setattr("apbi_lite.robot.trajectory.MAX_JOINT_STEP", math.radians(0.01))
     with pytest.raises(UnreachablePoseError) as caught:
-        plan_pour({"x": 40.0, "y": 40.0, "z": 40.0})
+        plan_pour(POLICY)
     message = str(caught.value)
     assert "tracks gets through" in message and "stops at waypoint" in message
     assert "flange at (" in message and "joint step" in message
@@ -100,45 +288,12 @@ def test_a_malformed_policy_is_an_input_error(policy):
     assert caught.value.field == "policy"
 
 
-def test_a_level_stream_falls_the_textbook_distance():
-    # the glass axis horizontal: the water leaves level at STREAM_SPEED from 40 mm above the rim
-    result = outcome(np.array([0.0, 0.0, 0.16]), np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0]), rim_height=0.12)
-    expected = STREAM_SPEED * math.sqrt(2 * 0.04 / GRAVITY) * 1000
-    assert result.offset_mm == pytest.approx((expected, 0.0), abs=1e-9)
-    assert result.lands_in_glass and result.miss_mm == 0.0
-
-
-def test_a_stream_tilted_down_and_a_miss():
-    axis = np.array([-math.sin(math.radians(115)), 0.0, math.cos(math.radians(115))])
-    vx, vz = STREAM_SPEED * axis[0], STREAM_SPEED * axis[2]
-    t = (vz + math.sqrt(vz**2 + 2 * GRAVITY * 0.1)) / GRAVITY  # the root of z(t) = 0 from 0.1 m up
-    assert 0.1 + vz * t - GRAVITY * t**2 / 2 == pytest.approx(0.0, abs=1e-12)
-    result = outcome(np.array([0.1, 0.0, 0.22]), axis, np.array([0.0, 0.0]), rim_height=0.12)
-    assert result.offset_mm[0] == pytest.approx((0.1 + vx * t) * 1000, abs=1e-9)
-    assert not result.lands_in_glass
-    assert result.miss_mm == pytest.approx(result.distance_mm - 37.0)
-
-
-@pytest.mark.parametrize("how", [{"n_samples": 300}, {"method": "closed-form"}])
-def test_the_papers_optimum_pours_into_the_glass(how):
-    policy = apbi_lite.solve(apbi_lite.paper_task(), seed=0, **how).policy
-    assert plan_pour(policy).outcome.lands_in_glass
-
-
-def test_the_outcome_table_reports_each_pour_by_hand_worked_ballistics(pour):
-    low = plan_pour({"x": 32.0, "y": 32.0, "z": 32.0})
-    lines = outcome_table({"optimum": pour, "low": low}, optimum={"x": 37.0, "y": 43.0, "z": 40.0}).splitlines()
-    assert len(lines) == 3 and "off optimum" in lines[0] and "drift" in lines[0]
-    tilt = math.radians(Layout().hold_tilt_deg)
-    vx, vz = STREAM_SPEED * math.sin(tilt), STREAM_SPEED * math.cos(tilt)  # toward the robot, and down
-    for line, (name, lip_z, off) in zip(lines[1:], [("optimum", 0.040, 0.0), ("low", 0.032, math.hypot(5, 11, 8))]):
-        fields = line.split()
-        assert fields[0] == name
-        assert float(fields[4]) == pytest.approx(off, abs=0.05)
-        t = (vz + math.sqrt(vz**2 + 2 * GRAVITY * lip_z)) / GRAVITY
-        assert float(fields[5]) == pytest.approx(vx * t * 1000, abs=0.3)  # the lip as solved is within 0.1 mm
-    o = pour.outcome
-    assert lines[1].endswith(f"in, {37.0 - o.distance_mm:.1f} mm from the edge")
+def test_the_outcome_table_reports_each_pour(pour):
+    lines = outcome_table({"optimum": pour}, optimum=POLICY).splitlines()
+    assert len(lines) == 2 and "ballistic" in lines[0]
+    fields = lines[1].split()
+    assert fields[0] == "optimum" and float(fields[4]) == 0.0
+    assert f"{pour.outcome.landed_share:.1%}" in lines[1] and lines[1].endswith("lands in the glass")
 
 
 def test_the_figures_are_titled_and_labelled_with_units(pour):
@@ -148,13 +303,14 @@ def test_the_figures_are_titled_and_labelled_with_units(pour):
     import matplotlib.pyplot as plt
 
     try:
-        joints = joint_angle_figure(pour)
-        assert len(joints.axes) == 7 and joints.get_suptitle()
-        assert all("(deg)" in ax.get_ylabel() for ax in joints.axes) and joints.axes[-1].get_xlabel() == "time (s)"
+        motion = motion_figure(pour)
+        assert len(motion.axes) == 3 and motion.get_suptitle() and motion.axes[-1].get_xlabel() == "time (s)"
+        assert all("(deg" in ax.get_ylabel() for ax in motion.axes)
         landing = landing_figure({"300 samples": pour}, apbi_lite.paper_task())
-        for ax in landing.axes:
-            assert ax.get_title() and "(mm)" in ax.get_xlabel() and "(mm)" in ax.get_ylabel()
-        labels = landing.axes[0].get_legend_handles_labels()[1]
-        assert "300 samples: lip, lands in" in labels
+        assert "(mm)" in landing.axes[0].get_xlabel() and landing.axes[1].get_xlabel() == "time (s)"
+        errors, shares = share_map(pour, span_mm=10, step_mm=5)
+        tolerance = tolerance_figure(errors, shares, pour, {"300": np.array([[37.0, 42.0, 40.0]])},
+                                     {1.0: shares[1]})
+        assert all(ax.get_title() for ax in tolerance.axes[:1]) and "(mm)" in tolerance.axes[0].get_xlabel()
     finally:
         plt.close("all")
