@@ -27,6 +27,9 @@ dependencies:
   - pip:
       - pytorch-kinematics>=0.10
       - meshcat>=0.3.2
+      - python-fcl>=0.7
+      - toppra>=0.6
+      - mujoco>=3.2
       - playwright>=1.40
       - pomdp-py>=1.3.5
       - ikpy>=3.3

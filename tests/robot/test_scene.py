@@ -19,7 +19,8 @@ from apbi_lite.robot import plan_pour
 from apbi_lite.robot.scene import live_servers, pour_page, visualizer
 
 JSON_KEYS = {"policy", "waypoints", "max_position_error_mm", "max_rotation_error_deg", "max_joint_step_deg",
-             "within_limits", "landing_offset_mm", "lands_in_glass", "html_bytes"}
+             "within_limits", "landing_offset_mm", "lands_in_glass", "html_bytes", "joint_trajectory", "times_s",
+             "velocity_limits_rad_s", "acceleration_limits_rad_s2", "scene", "min_clearance_mm", "landed_share"}
 
 
 @pytest.fixture(scope="module")
@@ -71,6 +72,15 @@ def test_pour_json_reports_a_pour_into_the_glass(tmp_path, capsys):
     assert report["max_joint_step_deg"] <= 5
     assert report["policy"] == pytest.approx({"x": 37.0, "y": 43.0, "z": 40.0})
     assert report["html_bytes"] == out.stat().st_size <= 1_500_000
+    assert report["min_clearance_mm"] >= 10 and report["landed_share"] >= 0.9
+    q, times = np.array(report["joint_trajectory"]), np.array(report["times_s"])
+    assert q.shape == (len(times), 7) and np.all(np.diff(times) > 0)
+    assert len(report["velocity_limits_rad_s"]) == len(report["acceleration_limits_rad_s2"]) == 7
+    assert np.all(np.abs(np.diff(q, axis=0)) / np.diff(times)[:, None] <= np.array(report["velocity_limits_rad_s"]))
+    scene = report["scene"]
+    assert set(scene) == {"table", "target_glass", "source_glass"}
+    assert scene["target_glass"]["center"][2] == scene["table"]["top_z"] and scene["target_glass"]["radius"] == 0.04
+    assert "physics" not in report
 
 
 def test_a_failed_pour_writes_no_file(tmp_path, monkeypatch, trajectory):
@@ -103,12 +113,35 @@ def test_the_main_cli_runs_pour(tmp_path, capsys):
     assert json.loads(capsys.readouterr().out)["lands_in_glass"] is True
 
 
+def test_pour_physics_reports_the_spheres_in_the_target(tmp_path, capsys):
+    from apbi_lite import cli
+
+    assert cli.main(["pour", "--json", "--physics", "--out", str(tmp_path / "p.html")]) == 0
+    physics = json.loads(capsys.readouterr().out)["physics"]
+    assert set(physics) == {"particles", "in_target", "share", "simulated_s", "wall_s"}
+    assert physics["share"] == physics["in_target"] / physics["particles"] and physics["simulated_s"] > 5
+
+
+def test_a_pour_that_cannot_be_collision_free_is_one_line_and_status_2(tmp_path, capsys):
+    from apbi_lite import cli
+
+    low = {"x": [35, 44], "y": [40, 44], "z": [8, 12]}
+    task = {"range": {"x": [0, 150], "y": [0, 300], "z": [0, 150]}, "main": low, "observers": [low, low]}
+    path = tmp_path / "low.json"
+    path.write_text(json.dumps(task))
+    assert cli.main(["pour", str(path), "--out", str(tmp_path / "p.html")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "collision-free" in err and "mm of the target glass" in err
+    assert not (tmp_path / "p.html").exists()
+
+
 def test_importing_the_package_and_building_the_pour_parser_loads_no_heavy_module():
     code = (
         "import argparse, sys, apbi_lite, apbi_lite.robot\n"
         "from apbi_lite.cli.pour import add_parser\n"
         "add_parser(argparse.ArgumentParser().add_subparsers())\n"
-        "print(sorted(m for m in ('torch', 'pytorch_kinematics', 'meshcat', 'matplotlib') if m in sys.modules))\n"
+        "print(sorted(m for m in ('torch', 'pytorch_kinematics', 'meshcat', 'matplotlib', 'mujoco', 'fcl', 'toppra')\n"
+        "             if m in sys.modules))\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
