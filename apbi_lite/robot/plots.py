@@ -27,9 +27,11 @@ def motion_figure(trajectory: PourTrajectory) -> Figure:
 
     timed = trajectory.timed
     fig, axes = plt.subplots(3, 1, figsize=(10, 9), sharex=True, constrained_layout=True)
-    series = ((timed.q, JOINT_LIMITS.T, "position (deg)"), (timed.qd, (-VELOCITY_LIMITS, VELOCITY_LIMITS),
-              "velocity (deg/s)"), (timed.qdd, (-ACCELERATION_LIMITS, ACCELERATION_LIMITS), "acceleration (deg/s²)"))
-    colours = plt.get_cmap("tab10").colors
+    series: list[tuple[np.ndarray, tuple[np.ndarray, np.ndarray], str]] = [
+        (timed.q, (JOINT_LIMITS[:, 0], JOINT_LIMITS[:, 1]), "position (deg)"),
+        (timed.qd, (-VELOCITY_LIMITS, VELOCITY_LIMITS), "velocity (deg/s)"),
+        (timed.qdd, (-ACCELERATION_LIMITS, ACCELERATION_LIMITS), "acceleration (deg/s²)")]
+    colours = [f"C{j}" for j in range(7)]
     for ax, (values, limits, label) in zip(axes, series):
         for j in range(7):
             ax.plot(timed.times, np.degrees(values[:, j]), color=colours[j], lw=1, label=f"joint {j + 1}")

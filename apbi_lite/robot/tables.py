@@ -29,3 +29,49 @@ def outcome_table(pours: dict[str, PourTrajectory], optimum: dict[str, float],
                      f"{np.linalg.norm(policy - target):11.1f} {pour.clearance.min_mm:9.1f} "
                      f"{pour.outcome.landed_share:9.1%} {simulated:>13s}  {verdict}")
     return "\n".join(lines)
+
+
+OUTCOMES_RESOURCE = "pour_outcomes.json"
+
+
+def outcome_rows(policies: dict[str, dict[str, float]], particles: int | None = None) -> list[dict]:
+    """Plan, check and simulate each named policy: its clearance (mm), its ballistic
+    landed share and MuJoCo's share of spheres in the target (the rows of notebook 07's
+    table, stored in ``apbi_lite/data/pour_outcomes.json`` because they take about 10 s
+    each; ``tests/robot`` recomputes them)."""
+    from apbi_lite.robot.physics import PARTICLES, simulate_pour
+    from apbi_lite.robot.trajectory import plan_pour
+
+    rows = []
+    for name, policy in policies.items():
+        pour = plan_pour(policy)
+        sim = simulate_pour(pour, particles=particles or PARTICLES)
+        rows.append({"name": name, "policy": {a: float(policy[a]) for a in POLICY_AXES},
+                     "min_clearance_mm": round(pour.clearance.min_mm, 3),
+                     "landed_share": round(pour.outcome.landed_share, 6),
+                     "particles": sim.particles, "in_target": sim.in_target})
+    return rows
+
+
+def stored_outcomes() -> list[dict]:
+    """The rows :func:`outcome_rows` computed for notebook 07, as shipped."""
+    import json
+    from importlib import resources
+
+    return json.loads(resources.files("apbi_lite.data").joinpath(OUTCOMES_RESOURCE).read_text())
+
+
+def format_outcomes(rows: list[dict], optimum: dict[str, float]) -> str:
+    """The stored rows as text: policy, distance from ``optimum`` (mm), clearance (mm),
+    the ballistic share and MuJoCo's share, and the ballistic verdict."""
+    target = np.array([optimum[a] for a in POLICY_AXES])
+    lines = [f"{'policy':26s} {'lip x, y, z (mm)':>18s} {'off optimum':>11s} {'clearance':>9s} "
+             f"{'ballistic':>9s} {'physics':>14s}  verdict"]
+    for row in rows:
+        policy = np.array([row["policy"][a] for a in POLICY_AXES])
+        physics = f"{row['in_target'] / row['particles']:6.1%} {row['in_target']:3d}/{row['particles']}"
+        verdict = "lands in the glass" if row["landed_share"] >= 0.9 else "misses"
+        lines.append(f"{row['name']:26s} {', '.join(f'{v:.1f}' for v in policy):>18s} "
+                     f"{np.linalg.norm(policy - target):11.1f} {row['min_clearance_mm']:9.1f} "
+                     f"{row['landed_share']:9.1%} {physics:>14s}  {verdict}")
+    return "\n".join(lines)

@@ -400,7 +400,8 @@ def _name(policy: dict[str, float]) -> str:
 
 
 @on_one_torch_thread
-def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: int = 12, seed: int = 0) -> PourTrajectory:
+def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: int = 12,
+              seed: int = 0) -> PourTrajectory:
     """Solve, time and check the whole pour for ``policy`` (lip position in mm, policy frame).
 
     Raises :class:`UnreachablePoseError` if the pour pose itself, or any waypoint on every

@@ -116,8 +116,8 @@ def _surface_points(kind, size, pose, n=24):
         a, z = np.meshgrid(np.linspace(0, 2 * np.pi, n, endpoint=False), np.linspace(-length / 2, length / 2, 9))
         side = np.column_stack([r * np.cos(a).ravel(), r * np.sin(a).ravel(), z.ravel()])
         rr, aa = np.meshgrid(np.linspace(0, r, 5), np.linspace(0, 2 * np.pi, n, endpoint=False))
-        caps = [np.column_stack([(rr * np.cos(aa)).ravel(), (rr * np.sin(aa)).ravel(), np.full(rr.size, s * length / 2)])
-                for s in (-1, 1)]
+        caps = [np.column_stack([(rr * np.cos(aa)).ravel(), (rr * np.sin(aa)).ravel(),
+                                 np.full(rr.size, s * length / 2)]) for s in (-1, 1)]
         local = np.vstack([side, *caps])
     else:
         g = np.linspace(-0.5, 0.5, 7)

@@ -1,0 +1,36 @@
+"""The stored outcome rows notebook 07 prints are what the package computes today: the
+policies are the solver's, and every row's clearance, ballistic share and MuJoCo count
+is recomputed (about 10 s a row)."""
+
+import pytest
+
+import apbi_lite
+from apbi_lite.robot.tables import format_outcomes, outcome_rows, stored_outcomes
+
+
+@pytest.fixture(scope="module")
+def rows():
+    return stored_outcomes()
+
+
+def test_the_stored_policies_are_the_solvers(rows):
+    task = apbi_lite.paper_task()
+    by_name = {row["name"]: row["policy"] for row in rows}
+    for n in (20, 54, 300):
+        assert by_name[f"{n} samples (seed 0)"] == apbi_lite.solve(task, n_samples=n, seed=0).policy
+    assert by_name["closed form"] == pytest.approx(apbi_lite.solve(task, method="closed-form").policy)
+    default = by_name["300 samples (seed 0)"]
+    assert by_name["300, moved 50 mm in -y"] == {**default, "y": default["y"] - 50}
+
+
+def test_every_stored_row_is_recomputed(rows):
+    fresh = outcome_rows({row["name"]: row["policy"] for row in rows})
+    for stored, now in zip(rows, fresh):
+        assert now["name"] == stored["name"] and now["in_target"] == stored["in_target"]
+        assert now["min_clearance_mm"] == pytest.approx(stored["min_clearance_mm"], abs=0.01)
+        assert now["landed_share"] == pytest.approx(stored["landed_share"], abs=1e-4)
+
+
+def test_the_table_shows_both_verdicts(rows):
+    text = format_outcomes(rows, optimum=rows[0]["policy"]).splitlines()
+    assert len(text) == len(rows) + 1 and "ballistic" in text[0] and "physics" in text[0]
