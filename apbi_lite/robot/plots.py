@@ -120,7 +120,7 @@ def tolerance_figure(errors_mm: np.ndarray, shares: np.ndarray, trajectory: Pour
     ax.plot(0, 0, marker="+", color="k", ms=12, label="the planned pour (contour: 90%)")
     ax.set(xlabel="lip error in x (mm)", ylabel="lip error in y (mm)", aspect="equal",
            title="Tolerance: landed share against the lip's error; APBI picks of 1,000 seeds")
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.25, 1.0))
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=4, markerscale=2)
     for scale, row in speeds.items():
         side.plot(errors_mm, row * 100, label=f"exit speed x {scale:g}")
     side.axhline(LANDS_IN * 100, color="0.5", ls="--", lw=0.8)

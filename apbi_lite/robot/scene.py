@@ -29,7 +29,7 @@ if TYPE_CHECKING:
 
     from apbi_lite.task import Task
 
-FPS = 8  # key frames per second of the animation (the viewer interpolates between them)
+FPS = 6  # key frames per second of the animation (the viewer interpolates between them)
 DROPS = 8  # spheres drawn along the stream
 TABLE_HEIGHT_ABOVE_FLOOR = 0.75
 HIDDEN = 1e-4  # meshcat cannot hide by animation: shrink to (almost) nothing instead
