@@ -4,10 +4,13 @@ ballistics model) and, when given, MuJoCo's share of spheres, as text."""
 
 from __future__ import annotations
 
+import json
+from importlib import resources
+
 import numpy as np
 
-from apbi_lite.robot.physics import PhysicsPour
-from apbi_lite.robot.trajectory import POLICY_AXES, PourTrajectory
+from apbi_lite.robot.physics import PARTICLES, PhysicsPour, simulate_pour
+from apbi_lite.robot.trajectory import POLICY_AXES, PourTrajectory, plan_pour
 
 
 def outcome_table(pours: dict[str, PourTrajectory], optimum: dict[str, float],
@@ -39,9 +42,6 @@ def outcome_rows(policies: dict[str, dict[str, float]], particles: int | None = 
     landed share and MuJoCo's share of spheres in the target (the rows of notebook 07's
     table, stored in ``apbi_lite/data/pour_outcomes.json`` because they take about 10 s
     each; ``tests/robot`` recomputes them)."""
-    from apbi_lite.robot.physics import PARTICLES, simulate_pour
-    from apbi_lite.robot.trajectory import plan_pour
-
     rows = []
     for name, policy in policies.items():
         pour = plan_pour(policy)
@@ -55,9 +55,6 @@ def outcome_rows(policies: dict[str, dict[str, float]], particles: int | None = 
 
 def stored_outcomes() -> list[dict]:
     """The rows :func:`outcome_rows` computed for notebook 07, as shipped."""
-    import json
-    from importlib import resources
-
     return json.loads(resources.files("apbi_lite.data").joinpath(OUTCOMES_RESOURCE).read_text())
 
 
