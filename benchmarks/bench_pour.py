@@ -8,6 +8,8 @@ from __future__ import annotations
 import contextlib
 import io
 import time
+from collections.abc import Callable
+from typing import TypeVar
 
 from apbi_lite.robot import plan_pour
 from apbi_lite.robot.collision import clearance
@@ -15,9 +17,10 @@ from apbi_lite.robot.physics import PARTICLES, simulate_pour
 from apbi_lite.robot.trajectory import time_waypoints
 
 POLICY = {"x": 37.0, "y": 43.0, "z": 40.0}
+T = TypeVar("T")
 
 
-def _wall(function) -> tuple[object, float]:
+def _wall(function: Callable[[], T]) -> tuple[T, float]:
     start = time.perf_counter()
     result = function()
     return result, time.perf_counter() - start

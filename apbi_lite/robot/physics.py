@@ -16,9 +16,10 @@ contacts let them sink in, free spheres spin up spuriously):
   glass is a mocap body set to the planned glass pose every step.
 
 The run starts with the spheres settled (``SETTLE_TIME``) in the glass as it stands just
-before the tilt toward the pour (tilted just short of the spill), follows the tilt,
-the hold and the tilt back, and goes on until no sphere moves faster than
-``SETTLED_SPEED`` (at most ``MAX_SETTLE`` s more). mujoco is imported on first use.
+before the tilt toward the pour (tilted just short of the spill), follows the tilt and
+the hold, and goes on until every sphere is slower than ``SETTLED_SPEED`` or lies on the
+table outside the target (at most ``MAX_SETTLE`` s more); spheres still in the source
+glass count as not poured in. mujoco is imported on first use.
 """
 
 from __future__ import annotations
@@ -136,7 +137,7 @@ def simulate_pour(trajectory: PourTrajectory, particles: int = PARTICLES, seed: 
     timed, layout = trajectory.timed, trajectory.layout
     phases = timed.phases
     first = phases.index("tilt")
-    last = len(phases) - 1 - phases[::-1].index("tilt back")
+    last = len(phases) - 1 - phases[::-1].index("pour")
     glass = trajectory.link_world[GLASS_LINK][first:last + 1]
     times = timed.times[first:last + 1] - timed.times[first]
     quats = Rotation.from_matrix(glass[:, :3, :3]).as_quat(scalar_first=True)
@@ -156,7 +157,12 @@ def simulate_pour(trajectory: PourTrajectory, particles: int = PARTICLES, seed: 
     for _ in range(int(MAX_SETTLE / TIMESTEP)):
         mujoco.mj_step(model, data)
         simulated += TIMESTEP
-        if np.abs(data.qvel).max() < SETTLED_SPEED:
+        speed = np.linalg.norm(data.qvel.reshape(-1, 3), axis=1)
+        where = data.qpos.reshape(-1, 3)
+        radial = np.hypot(where[:, 0] - layout.target[0], where[:, 1] - layout.target[1])
+        # on the table outside the target (frictionless, they slide on) or off its edge: out for good
+        out = (where[:, 2] < layout.table_height + 3 * PARTICLE_RADIUS) & (radial > INNER_RADIUS + WALL_THICKNESS)
+        if np.all((speed < SETTLED_SPEED) | out):
             break
     positions = data.qpos.reshape(-1, 3)
     radial = np.hypot(positions[:, 0] - layout.target[0], positions[:, 1] - layout.target[1])
