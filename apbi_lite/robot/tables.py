@@ -40,7 +40,7 @@ OUTCOMES_RESOURCE = "pour_outcomes.json"
 def outcome_rows(policies: dict[str, dict[str, float]], particles: int | None = None) -> list[dict]:
     """Plan, check and simulate each named policy: its clearance (mm), its ballistic
     landed share and MuJoCo's share of spheres in the target (the rows of notebook 07's
-    table, stored in ``apbi_lite/data/pour_outcomes.json`` because they take about 10 s
+    table, stored in ``apbi_lite/data/pour_outcomes.json`` because they take 15-20 s
     each; ``tests/robot`` recomputes them)."""
     rows = []
     for name, policy in policies.items():

@@ -1,6 +1,6 @@
 """The stored outcome rows notebook 07 prints are what the package computes today: the
 policies are the solver's, and every row's clearance, ballistic share and MuJoCo count
-is recomputed (about 10 s a row)."""
+is recomputed (15-20 s a row)."""
 
 import pytest
 
