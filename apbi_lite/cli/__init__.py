@@ -146,7 +146,3 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # the reader left (| head): not an error of ours
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

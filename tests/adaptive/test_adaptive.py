@@ -253,12 +253,13 @@ def test_figures_draw(monkeypatch):
         plt.close(fig)
 
 
-@pytest.mark.parametrize("name", list(A.TASKS))
-def test_recorded_evaluations_are_what_the_package_computes(name):
+def test_recorded_evaluations_are_what_the_package_computes():
     """Notebook 06 prints :data:`adaptive.RECORDED_EVALUATIONS` instead of recomputing it
-    (minutes): recompute it here, task by task, over the seeds it was recorded for."""
+    (about a minute a task): recompute Table 1's row here, over the seeds it was recorded
+    for; ``python -m benchmarks adaptive`` recomputes every task's and says whether each
+    still matches."""
     assert set(A.RECORDED_EVALUATIONS) == set(A.TASKS)
-    assert A.evaluations_needed(A.TASKS[name](), A.RECORDED_SEEDS) == A.RECORDED_EVALUATIONS[name]
+    assert A.evaluations_needed(A.TASKS["paper"](), A.RECORDED_SEEDS) == A.RECORDED_EVALUATIONS["paper"]
 
 
 def test_format_evaluations_says_when_a_method_never_gets_there():
