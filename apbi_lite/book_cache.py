@@ -64,33 +64,40 @@ def open_store(root: Path) -> JupyterCacheBase:
     return get_cache(root / key)
 
 
-def _timed(execute: Execute, nb: nbformat.NotebookNode, cwd: Path) -> Executed:
+def _run(execute: Execute, nb: nbformat.NotebookNode, cwd: Path) -> Executed | NotebookFailed:
+    """The notebook run by ``execute`` and how long it took (s), or how it failed."""
     start = time.perf_counter()
-    return execute(nb, cwd), time.perf_counter() - start
+    try:
+        return execute(nb, cwd), time.perf_counter() - start
+    except NotebookFailed as error:
+        return error
 
 
 def _in_parallel(execute: Execute, jobs: int, work: list[tuple[int, nbformat.NotebookNode, Path]]
-                 ) -> Iterator[tuple[int, Future[Executed]]]:
-    """Each ``(index, finished future)`` of ``work`` (index, notebook, cwd), run in ``jobs`` processes.
+                 ) -> Iterator[tuple[int, Executed | NotebookFailed]]:
+    """Each ``(index, outcome)`` of ``work`` (index, notebook, cwd) as it ends, run in ``jobs`` processes.
 
     Processes, not threads: nbclient clients in threads sometimes missed a cell's reply until
     the 300 s timeout. A fork server (safe in a process with threads, a test's browser say)
     forks each worker with the heavy modules imported, about 2 s a worker otherwise; not
     apbi_lite.book, which a worker under ``python -m apbi_lite.book`` imports as its __main__.
     Only ``jobs`` notebooks are handed out at a time: after Ctrl-C (nbclient then stops the
-    running kernels), no other starts.
+    running kernels), no other starts. One job runs here, with no worker to start.
     """
+    if jobs == 1:
+        yield from ((i, _run(execute, nb, cwd)) for i, nb, cwd in work)
+        return
     context = multiprocessing.get_context("forkserver")
     context.set_forkserver_preload(["apbi_lite.book_cache", "nbclient"])
     queue = list(work)
-    running: dict[Future[Executed], int] = {}
+    running: dict[Future[Executed | NotebookFailed], int] = {}
     with ProcessPoolExecutor(jobs, mp_context=context) as pool:
         while queue or running:
             while queue and len(running) < jobs:
                 i, nb, cwd = queue.pop(0)
-                running[pool.submit(_timed, execute, nb, cwd)] = i
+                running[pool.submit(_run, execute, nb, cwd)] = i
             future = next(as_completed(running))
-            yield running.pop(future), future
+            yield running.pop(future), future.result()
 
 
 def executed_notebooks(paths: list[Path], notebooks: list[nbformat.NotebookNode], execute: Execute,
@@ -118,13 +125,12 @@ def executed_notebooks(paths: list[Path], notebooks: list[nbformat.NotebookNode]
     print(f"executing {len(stale)} of {len(paths)} notebooks, {jobs} at a time ...", flush=True)
     failures: list[str] = []
     start, busy = time.perf_counter(), 0.0
-    for i, future in _in_parallel(execute, jobs, [(i, notebooks[i], paths[i].parent) for i in stale]):
-        try:
-            nb, seconds = future.result()
-        except NotebookFailed as error:
-            failures.append(f"{paths[i].name}: {error}")
-            print(f"{label[i]}  FAILED: {error}", flush=True)
+    for i, outcome in _in_parallel(execute, jobs, [(i, notebooks[i], paths[i].parent) for i in stale]):
+        if isinstance(outcome, NotebookFailed):
+            failures.append(f"{paths[i].name}: {outcome}")
+            print(f"{label[i]}  FAILED: {outcome}", flush=True)
             continue
+        nb, seconds = outcome
         # Not jupyter-cache's validity check: it rejects an empty code cell (nbclient skips it, so it keeps
         # no execution count); what is stored here has just run to its end.
         store.cache_notebook_bundle(CacheBundleIn(nb, str(paths[i])), check_validity=False, overwrite=True)
