@@ -41,7 +41,10 @@ def outcome_rows(policies: dict[str, dict[str, float]], particles: int | None = 
     """Plan, check and simulate each named policy: its clearance (mm), its ballistic
     landed share and MuJoCo's share of spheres in the target (the rows of notebook 07's
     table, stored in ``apbi_lite/data/pour_outcomes.json`` because they take 15-20 s
-    each; ``tests/robot`` recomputes them)."""
+    each; ``tests/robot`` recomputes them). Each row records the MuJoCo version that
+    counted its spheres: the count is exact for a version, not across versions."""
+    import mujoco
+
     rows = []
     for name, policy in policies.items():
         pour = plan_pour(policy)
@@ -49,7 +52,7 @@ def outcome_rows(policies: dict[str, dict[str, float]], particles: int | None = 
         rows.append({"name": name, "policy": {a: float(policy[a]) for a in POLICY_AXES},
                      "min_clearance_mm": round(pour.clearance.min_mm, 3),
                      "landed_share": round(pour.outcome.landed_share, 6),
-                     "particles": sim.particles, "in_target": sim.in_target})
+                     "particles": sim.particles, "in_target": sim.in_target, "mujoco": mujoco.__version__})
     return rows
 
 

@@ -23,10 +23,20 @@ def test_the_stored_policies_are_the_solvers(rows):
     assert by_name["300, moved 50 mm in -y"] == {**default, "y": default["y"] - 50}
 
 
+#: How far MuJoCo's count of 150 spheres may move between its releases: the spheres'
+#: contacts are chaotic, so another release's solver changes which few of them land
+#: (4.0.1 and 4.1.0 differ by 4 on the default pour); under one release it is exact.
+COUNT_ACROSS_RELEASES = 8
+
+
 def test_every_stored_row_is_recomputed(rows):
     fresh = outcome_rows({row["name"]: row["policy"] for row in rows})
     for stored, now in zip(rows, fresh):
-        assert now["name"] == stored["name"] and now["in_target"] == stored["in_target"]
+        assert now["name"] == stored["name"]
+        if now["mujoco"] == stored["mujoco"]:
+            assert now["in_target"] == stored["in_target"]
+        else:
+            assert abs(now["in_target"] - stored["in_target"]) <= COUNT_ACROSS_RELEASES
         assert now["min_clearance_mm"] == pytest.approx(stored["min_clearance_mm"], abs=0.01)
         assert now["landed_share"] == pytest.approx(stored["landed_share"], abs=1e-4)
 
