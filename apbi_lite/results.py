@@ -199,10 +199,11 @@ class Study:
         adaptive = self.counts_budgets
         paper = (self.method == "uniform" and self.task == paper_task()
                  and {r.evaluations for r in self.rows} <= set(TABLE2))
-        places = 2 if adaptive or self.reading.rounding == "none" else 0
+        whole_mm = self.method == "uniform" and self.reading.rounding == "1mm"  # only APBI's own draws are rounded
+        places = 0 if whole_mm else 2
         seed = int(self.seeds[seed_index])
         title = {"uniform": "APBI sample-count study", "adaptive": f"adaptive sampling ({self.scheme}) study"}.get(
-            self.method, f"APBI sample-count study, {self.method}")
+            self.method, f"{self.method} study")
         lines = [
             f"{title}: {len(self.seeds)} seeds, reading {self.reading.label()}",
             "continuous optimum (closed form): "
