@@ -22,6 +22,8 @@ import time
 from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
+from queue import Empty
+from typing import Any
 
 import nbformat
 
@@ -30,6 +32,8 @@ from apbi_lite.book_cache import NotebookFailed, executed_notebooks, open_store
 #: The Jupyter kernel the notebooks run in (make installs it into .venv).
 KERNEL = "python3"
 TIMEOUT_S = 300
+#: The longest single wait on a kernel's shell channel (see poll_in_slices).
+SHELL_POLL_S = 1.0
 #: What a kernel sees when it executes a notebook to be committed: notebook 07 then leaves
 #: its 1.3 MB 3-D scene out (the book's pages keep it).
 COMMITTED_ENV = {"APBI_LITE_INLINE_SCENE": "0"}
@@ -72,6 +76,29 @@ def notebook_paths(folder: str | Path) -> list[Path]:
     return paths
 
 
+def poll_in_slices(channel: Any) -> None:
+    """Make ``channel.get_msg(timeout)`` wait in polls of at most SHELL_POLL_S seconds.
+
+    nbclient awaits a cell's reply in one poll of the shell socket, as long as the cell's
+    timeout, while its Output-widget mimic sends on that socket; the poll then sometimes
+    misses the reply until the timeout (nbclient issue 312: 6 of 70 runs of a notebook with
+    an Output widget took the full timeout, 0 of 80 with this). A new poll sees it at once.
+    """
+    get_msg = channel.get_msg
+
+    async def sliced(timeout: float | None = None) -> dict[str, Any]:
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while True:
+            left = SHELL_POLL_S if deadline is None else max(0.0, min(SHELL_POLL_S, deadline - time.monotonic()))
+            try:
+                return await get_msg(timeout=left)
+            except Empty:
+                if deadline is not None and time.monotonic() >= deadline:
+                    raise
+
+    channel.get_msg = sliced
+
+
 def execute(nb: nbformat.NotebookNode, cwd: Path, store_widget_state: bool = False,
             env: dict[str, str] | None = None) -> nbformat.NotebookNode:
     """Run every cell in a fresh kernel (its environment ours, updated with ``env``); a
@@ -85,11 +112,16 @@ def execute(nb: nbformat.NotebookNode, cwd: Path, store_widget_state: bool = Fal
         nonlocal running
         running = cell_index
 
+    def on_notebook_start(**_: object) -> None:
+        assert client.kc is not None
+        poll_in_slices(client.kc.shell_channel)
+
     # nbclient always records widget state: its Output-widget mimic writes what an Output
     # widget captures (an explorer's figure) into that state and raises KeyError when it is
     # off. The state is dropped below when it is not wanted.
     client = NotebookClient(nb, timeout=TIMEOUT_S, kernel_name=KERNEL, resources={"metadata": {"path": str(cwd)}},
                             store_widget_state=True, record_timing=False, on_cell_start=on_cell_start,
+                            on_notebook_start=on_notebook_start,
                             extra_arguments=["--IPKernelApp.log_level=ERROR"])  # no start-up chatter
     try:
         client.execute(env={**os.environ, **(env or {})})

@@ -77,12 +77,12 @@ def _in_parallel(execute: Execute, jobs: int, work: list[tuple[int, nbformat.Not
                  ) -> Iterator[tuple[int, Executed | NotebookFailed]]:
     """Each ``(index, outcome)`` of ``work`` (index, notebook, cwd) as it ends, run in ``jobs`` processes.
 
-    Processes, not threads: nbclient clients in threads sometimes missed a cell's reply until
-    the 300 s timeout. A fork server (safe in a process with threads, a test's browser say)
-    forks each worker with the heavy modules imported, about 2 s a worker otherwise; not
-    apbi_lite.book, which a worker under ``python -m apbi_lite.book`` imports as its __main__.
-    Only ``jobs`` notebooks are handed out at a time: after Ctrl-C (nbclient then stops the
-    running kernels), no other starts. One job runs here, with no worker to start.
+    Processes, not threads: nbclient stops a kernel on Ctrl-C only from a main thread, so with
+    threads Ctrl-C waited for the running notebooks to end. A fork server (safe in a process
+    with threads, a test's browser say) forks each worker with the heavy modules imported,
+    about 2 s a worker otherwise; not apbi_lite.book, which a worker under ``python -m
+    apbi_lite.book`` imports as its __main__. Only ``jobs`` notebooks are handed out at a
+    time: after Ctrl-C, none starts. One job runs here, with no worker to start.
     """
     if jobs == 1:
         yield from ((i, _run(execute, nb, cwd)) for i, nb, cwd in work)

@@ -4,8 +4,11 @@ The ``browser`` fixture (tests/conftest.py) needs Debian's chromium: without it 
 tests skip outside CI, saying so, and fail in CI.
 """
 
+import asyncio
 import html
+import time
 from pathlib import Path
+from queue import Empty
 from urllib.parse import unquote, urlparse
 
 import nbformat
@@ -98,3 +101,31 @@ def test_a_failing_notebook_fails_the_build_and_leaves_no_book(tmp_path):
         book.build_book(folder, tmp_path / "out")
     assert not (tmp_path / "out").exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == [".jupyter-cache", "nb"]  # no partial book
+
+
+def test_the_shell_channel_is_polled_in_short_slices_until_the_timeout(monkeypatch):
+    """A reply one poll missed is read by the next poll, not when the cell's timeout ends."""
+    monkeypatch.setattr(book, "SHELL_POLL_S", 0.05)
+
+    class Channel:
+        def __init__(self, misses: int):
+            self.misses, self.polls = misses, []
+
+        async def get_msg(self, timeout=None):
+            self.polls.append(timeout)
+            if len(self.polls) <= self.misses:
+                await asyncio.sleep(min(timeout, 0.05))  # a poll that saw nothing
+                raise Empty
+            return {"msg_type": "execute_reply"}
+
+    late = Channel(misses=2)
+    book.poll_in_slices(late)
+    assert asyncio.run(late.get_msg(timeout=300)) == {"msg_type": "execute_reply"}
+    assert len(late.polls) == 3 and all(t <= 0.05 for t in late.polls)
+
+    silent = Channel(misses=1000)
+    book.poll_in_slices(silent)
+    start = time.monotonic()
+    with pytest.raises(Empty):
+        asyncio.run(silent.get_msg(timeout=0.3))
+    assert 0.3 <= time.monotonic() - start < 1
