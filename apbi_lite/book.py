@@ -83,7 +83,7 @@ def poll_in_slices(channel: Any) -> None:
     nbclient awaits a cell's reply in one poll of the shell socket, as long as the cell's
     timeout, while its Output-widget mimic sends on that socket; the poll then sometimes
     misses the reply until the timeout (nbclient issue 312: 6 of 70 runs of a notebook with
-    an Output widget took the full timeout, 0 of 80 with this). A new poll sees it at once.
+    an Output widget took the full timeout, 0 of 140 with this). A new poll sees it at once.
     """
     get_msg = channel.get_msg
 

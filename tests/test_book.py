@@ -7,6 +7,7 @@ tests skip outside CI, saying so, and fail in CI.
 import asyncio
 import html
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from queue import Empty
 from urllib.parse import unquote, urlparse
@@ -118,14 +119,18 @@ def test_the_shell_channel_is_polled_in_short_slices_until_the_timeout(monkeypat
                 raise Empty
             return {"msg_type": "execute_reply"}
 
+    def run(coroutine):  # in a thread of its own: the browser's event loop may be running in this one
+        with ThreadPoolExecutor(1) as pool:
+            return pool.submit(asyncio.run, coroutine).result()
+
     late = Channel(misses=2)
     book.poll_in_slices(late)
-    assert asyncio.run(late.get_msg(timeout=300)) == {"msg_type": "execute_reply"}
+    assert run(late.get_msg(timeout=300)) == {"msg_type": "execute_reply"}
     assert len(late.polls) == 3 and all(t <= 0.05 for t in late.polls)
 
     silent = Channel(misses=1000)
     book.poll_in_slices(silent)
     start = time.monotonic()
     with pytest.raises(Empty):
-        asyncio.run(silent.get_msg(timeout=0.3))
+        run(silent.get_msg(timeout=0.3))
     assert 0.3 <= time.monotonic() - start < 1
