@@ -59,6 +59,11 @@ def share_text(share: float, interval: tuple[float, float]) -> str:
     return f"{100 * share:.1f}% [{100 * interval[0]:.1f}, {100 * interval[1]:.1f}]"
 
 
+def seeds_share(share: float, seeds: int) -> str:
+    """A share of ``seeds`` seeds with its 95% Wilson interval: "7.5% [6.0, 9.3]"."""
+    return share_text(share, wilson_interval(round(share * seeds), seeds))
+
+
 @dataclass(frozen=True)
 class Solution:
     """A policy and how it was found. ``samples`` and ``values`` hold, per axis, the

@@ -206,10 +206,11 @@ def search_cem(problem: AxisProblem, budget: int, uniforms: np.ndarray, elite_sh
     sd: np.ndarray | None = None
     for k in sizes[1:]:
         n_elite = max(1, math.ceil(elite_share * x.shape[-1]))
-        elite = np.take_along_axis(x, _top(v, n_elite), axis=-1)
         if mean is None or sd is None:
-            mean, sd = elite.mean(axis=-1), np.maximum(elite.std(axis=-1), min_sd)
+            mean, sd = cem_refit(x, v, n_elite)
+            sd = np.maximum(sd, min_sd)
         else:
+            elite = np.take_along_axis(x, _top(v, n_elite), axis=-1)
             pts, log_v = rec.so_far()
             elite = np.concatenate([elite, np.take_along_axis(pts, _top(log_v, 1), axis=-1)], axis=-1)
             mean = smoothing * elite.mean(axis=-1) + (1 - smoothing) * mean

@@ -8,7 +8,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from ..results import WITHIN_TOLERANCE, Study, share_within, wilson_interval
+from ..results import Study, seeds_share, share_within
 from .comparison import EVALUATION_METHODS, Threshold
 from .runs import Run
 
@@ -33,14 +33,8 @@ def format_compare(studies: Mapping[str, Study], budgets: Sequence[int] = (10, 2
 def share_text(errors: np.ndarray, mm: float = 1.0, per_axis: bool = False) -> str:
     """The share of seeds within ``mm`` (on every axis, or per axis) with its 95% Wilson
     interval: "97.1% [96.0, 97.9]"."""
-    close = np.abs(np.asarray(errors, dtype=float)) <= mm + WITHIN_TOLERANCE
-    hits = close.sum(axis=0) if per_axis else np.all(close, axis=-1).sum()
-    seeds = close.shape[0]
-
-    def one(k: int) -> str:
-        low, high = wilson_interval(int(k), seeds)
-        return f"{100 * k / seeds:.1f}% [{100 * low:.1f}, {100 * high:.1f}]"
-    return " / ".join(one(k) for k in hits) if per_axis else one(int(hits))
+    shares = np.atleast_1d(share_within(errors, mm, per_axis))
+    return " / ".join(seeds_share(float(s), len(errors)) for s in shares)
 
 
 def format_runs_at(runs: Mapping[str, Mapping[str, Run]], mm: float = 1.0) -> str:

@@ -12,14 +12,9 @@ import numpy as np
 from ..exact import sample_density
 from ..paper import REPORTED_OPTIMUM, TABLE2
 from ..readings import DEFAULT, Reading
-from ..results import Study, share_text, wilson_interval
+from ..results import Study, seeds_share
 from .study import _paper_rows, table2_share
 from .survey import DensityRow, GammaRow, ReadingRow, flip_margin, round_half_up, whole_mm_optimum
-
-
-def seeds_share(share: float, seeds: int) -> str:
-    """A share of ``seeds`` seeds with its 95% Wilson interval: "7.5% [6.0, 9.3]"."""
-    return share_text(share, wilson_interval(round(share * seeds), seeds))
 
 
 def _cells(values, fmt: str, ties=None) -> str:
@@ -163,7 +158,7 @@ def key_figures(result: Study, counts: Sequence[int] = (54, 300), settle_mm: flo
         row = result.row(n)
         lines.append(f"{n:>7} {row.median_error_mm:>7.2f} {row.p95_error_mm:>6.2f} {row.within_text(1):>19} "
                      f"{row.within_text(2):>19} {seeds_share(result.settled_share(n, settle_mm), seeds):>19} "
-                     f"{seeds_share(table2_share(result, n), seeds):>17}")
+                     f"{seeds_share(table2_share(result, n), seeds) if n in TABLE2 else '-':>17}")
     return "\n".join(lines)
 
 

@@ -33,9 +33,9 @@ def _product_integral(reward, observation, interval) -> tuple[float, float]:
     def integrand(u: float) -> float:
         return float(pdf(u, *reward) * pdf(u, *observation))
 
-    peak = float(product(reward[0], reward[1], observation[0], observation[1])[1])
+    scale, peak = (float(v) for v in product(reward[0], reward[1], observation[0], observation[1])[:2])
     inside = quad(integrand, *interval, points=[min(max(peak, interval[0]), interval[1])], limit=200)[0]
-    return inside, float(product(reward[0], reward[1], observation[0], observation[1])[0])
+    return inside, scale
 
 
 _BACKUP_MISTAKES: list[tuple[Callable[..., float | None], str]] = [

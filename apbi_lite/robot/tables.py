@@ -11,6 +11,7 @@ import numpy as np
 
 from apbi_lite.robot.physics import PARTICLES, PhysicsPour, simulate_pour
 from apbi_lite.robot.trajectory import POLICY_AXES, PourTrajectory, plan_pour
+from apbi_lite.robot.water import LANDS_IN
 
 
 def outcome_table(pours: dict[str, PourTrajectory], optimum: dict[str, float],
@@ -70,7 +71,7 @@ def format_outcomes(rows: list[dict], optimum: dict[str, float]) -> str:
     for row in rows:
         policy = np.array([row["policy"][a] for a in POLICY_AXES])
         physics = f"{row['in_target'] / row['particles']:6.1%} {row['in_target']:3d}/{row['particles']}"
-        verdict = "lands in the glass" if row["landed_share"] >= 0.9 else "misses"
+        verdict = "lands in the glass" if row["landed_share"] >= LANDS_IN else "misses"
         lines.append(f"{row['name']:26s} {', '.join(f'{v:.1f}' for v in policy):>18s} "
                      f"{np.linalg.norm(policy - target):11.1f} {row['min_clearance_mm']:9.1f} "
                      f"{row['landed_share']:9.1%} {physics:>14s}  {verdict}")

@@ -11,12 +11,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..algorithm import SensorGaussians, combine
+from ..algorithm import SensorGaussians, combine, next_axis_terms
 from ..errors import InputError
 from ..exact import closed_form, next_axis_backup, sample_density
 from ..literal import LiteralTrace
 from ..readings import DEFAULT, Reading
-from ..sampling import sample_bounds, uniform_samples
+from ..sampling import check_sample_count, sample_bounds, uniform_samples
 from ..task import Task, task_from_dict
 
 
@@ -73,8 +73,7 @@ def axis_curves(task: Task, axis: str, reading: Reading = DEFAULT, n: int = 150,
     backup that n uniform samples of the next axis give (their density times the
     integral of R Z under the summed backup: :func:`apbi_lite.exact.next_axis_backup`)."""
     a = axis_index(task, axis)
-    if n < 1:
-        raise InputError("n", f"must be at least 1, got {n}")
+    n = check_sample_count(n, "n")
     g = SensorGaussians.of(task, reading)
     bounds = sample_bounds(task, reading)
     lo, hi = bounds[a]
@@ -138,7 +137,8 @@ def backup_growth(task: Task, counts: Sequence[int], seeds: Sequence[int] = rang
     rows = []
     for n in counts:
         nxt = draws[:, :n]
-        terms = g.reward(a + 1, nxt)[:, None, :] * g.belief(a + 1, nxt)  # (seeds, observers, n): R T Z, T = 1
+        beliefs = g.belief(a + 1, nxt)  # (seeds, observers, n)
+        terms = np.broadcast_to(next_axis_terms(g.reward(a + 1, nxt)[:, None, :], beliefs, reading), beliefs.shape)
         density = sample_density(task, n, reading)
         expected = next_axis_backup(g, a, bounds, summed, density[a + 1])
         rows.append(BackupRow(n, terms.sum(axis=-1).mean(axis=0), expected, terms.mean(axis=-1).mean(axis=0),

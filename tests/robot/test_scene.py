@@ -16,6 +16,7 @@ import apbi_lite
 from apbi_lite.cli import pour as command
 from apbi_lite.errors import InputError
 from apbi_lite.robot import plan_pour
+from apbi_lite.robot.physics import PARTICLES
 from apbi_lite.robot.scene import live_servers, pour_page, visualizer
 
 JSON_KEYS = {"policy", "waypoints", "max_position_error_mm", "max_rotation_error_deg", "max_joint_step_deg",
@@ -120,6 +121,7 @@ def test_pour_physics_reports_the_spheres_in_the_target(tmp_path, capsys):
     physics = json.loads(capsys.readouterr().out)["physics"]
     assert set(physics) == {"particles", "in_target", "share", "simulated_s", "wall_s"}
     assert physics["share"] == physics["in_target"] / physics["particles"] and physics["simulated_s"] > 5
+    assert physics["particles"] == PARTICLES and 0 < physics["in_target"] <= PARTICLES
 
 
 def test_a_pour_that_cannot_be_collision_free_is_one_line_and_status_2(tmp_path, capsys):
