@@ -19,14 +19,14 @@ The run starts with the spheres settled (``SETTLE_TIME``) in the glass as it sta
 before the tilt toward the pour (tilted just short of the spill), follows the tilt and
 the hold, and goes on until every sphere is slower than ``SETTLED_SPEED`` or lies on the
 table outside the target (at most ``MAX_SETTLE`` s more); spheres still in the source
-glass count as not poured in (``in_source``: about a row of spheres lying along the
-level glass's wall, which water would leave as a film of a few millilitres).
+glass count as not poured in (``in_source``).
 
-The glass tilts to level (90 degrees) and no further (``Layout.hold_tilt_deg``): the
-frictionless spheres slide the length of a glass tipped past level and leave fast
-(measured with MuJoCo 4.1.0 on the 54-sample pour tilted at 50 ml/s: 103 of 150 spheres
-in the target held level, 47 held at 92 degrees, 38 at 100). mujoco is imported on first
-use.
+The glass tilts to level (90 degrees, ``Layout.hold_tilt_deg``), where the water model
+has emptied it, and while held turns on slowly by ``Layout.drain_tilt_deg`` (2 degrees
+over 2 s): held level, a row of spheres stays lying along the glass's wall (measured
+with MuJoCo 4.1.0 on the 300-sample pour held level for 1 s: 129 of 150 spheres in the
+target and 21 left in the source glass; turning on by 2 degrees over 2 s: 150 and 0).
+mujoco is imported on first use.
 """
 
 from __future__ import annotations
@@ -138,7 +138,9 @@ def _start_positions(glass: np.ndarray, particles: int, rng: np.random.Generator
     heights = np.arange(-GLASS_HEIGHT / 2 + WALL_THICKNESS + PARTICLE_RADIUS + 0.001, GLASS_HEIGHT / 2, spacing)
     lattice = np.array([(x, y, z) for x in grid for y in grid for z in heights if math.hypot(x, y) <= inner])
     world = lattice @ glass[:3, :3].T + glass[:3, 3]
-    lowest = world[np.argsort(world[:, 2], kind="stable")[:particles]]
+    # points level with each other across the tilt axis (the lattice's x) fill from the
+    # middle out, so the top layer is symmetric about the plane the glass tilts in
+    lowest = world[np.lexsort((np.abs(lattice[:, 0]), np.round(world[:, 2], 9)))[:particles]]
     return lowest + rng.uniform(-0.02, 0.02, lowest.shape) * PARTICLE_RADIUS
 
 
