@@ -1,6 +1,8 @@
 """Timing the pour: each phase's joint path timed within per-joint velocity and
 acceleration limits by time-optimal path parameterisation (toppra), rest to rest, so the
-phases join with no velocity jump.
+phases join with no velocity jump. A phase may also carry a quantity that changes along
+its path (the tilt's poured volume) whose rate is bounded: its exact derivative along the
+path, sampled between toppra's grid points, bounds the path speed (:class:`RateLimit`).
 
 The limits (rad/s, rad/s^2) are this project's conservative choice, not Barrett's: the
 WAM manual's tables give positions, not rates. ``VELOCITY_LIMITS`` is half the 2.0 rad/s
@@ -15,6 +17,7 @@ toppra is imported on first use.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,6 +31,18 @@ CHECK_SAMPLES = 4000  # samples per phase when checking the limits
 
 
 TINY_MOVE = 1e-3  # rad
+RATE_SAMPLES = 8  # samples of a rate-limited quantity per toppra grid interval
+
+
+def rate_limit_bounds(s: np.ndarray, values: np.ndarray, limit: float) -> np.ndarray:
+    """Upper bounds on the squared path speed (ds/dt)^2 at each of the n + 1 grid points,
+    for a quantity ``values`` sampled at ``s`` (``RATE_SAMPLES`` points per grid interval,
+    n * RATE_SAMPLES + 1 in all) whose rate must stay within ``limit``. The path speed at
+    a grid point is held to what the steepest stretch of the two intervals beside it
+    allows, so a kink between grid points (the spill's onset) cannot push the rate over."""
+    slope = np.abs(np.diff(values) / np.diff(s)).reshape(-1, RATE_SAMPLES).max(axis=1)
+    around = np.maximum(np.r_[slope, 0.0], np.r_[0.0, slope])
+    return (limit / np.maximum(around, limit * 1e-4)) ** 2  # no tighter than 10^4 path lengths per second
 
 
 class _Cubic:
@@ -62,22 +77,34 @@ class TimedPhase:
         t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
         if self.trajectory is None:
             return np.broadcast_to(self.waypoints[0] if order == 0 else np.zeros(7), (len(t), 7)).copy()
-        values = np.asarray(self.trajectory(t / self.scale, order))  # type: ignore[operator]
-        return values[:, :7] / self.scale**order  # without the ``extra`` coordinate, if any
+        return np.asarray(self.trajectory(t / self.scale, order)) / self.scale**order  # type: ignore[operator]
 
 
 def time_phase(q: np.ndarray, min_duration: float = 0.0, *, velocity_limits: np.ndarray = VELOCITY_LIMITS,
-               acceleration_limits: np.ndarray = ACCELERATION_LIMITS, extra: np.ndarray | None = None,
-               extra_rate: float = np.inf) -> TimedPhase:
+               acceleration_limits: np.ndarray = ACCELERATION_LIMITS,
+               quantity: Callable[[np.ndarray], np.ndarray] | None = None, rate: float = np.inf) -> TimedPhase:
     """Time the joint path through the waypoints ``q`` (k, 7), from rest to rest, as fast as
     the limits allow but no faster than ``min_duration`` seconds.
 
-    ``extra`` (k,) is a quantity that changes along the path (the volume poured, m^3) whose
-    rate must stay within ``extra_rate`` (m^3/s): it rides along as an eighth coordinate
-    of the path, with that velocity limit and no acceleration limit to speak of."""
+    ``quantity`` maps joint angles (m, 7) to a quantity that changes along the path (the
+    volume poured, m^3) whose rate must stay within ``rate`` (units per second)."""
     import toppra
     import toppra.algorithm
     import toppra.constraint
+    from toppra.constraint.linear_constraint import LinearConstraint
+
+    class RateLimit(LinearConstraint):
+        """toppra's bound on the path speed that keeps ``quantity``'s rate within ``rate``."""
+
+        def __init__(self):
+            super().__init__()
+            self.dof = 7
+
+        def compute_constraint_params(self, path, gridpoints):
+            fine = np.interp(np.arange((len(gridpoints) - 1) * RATE_SAMPLES + 1) / RATE_SAMPLES,
+                             np.arange(len(gridpoints)), gridpoints)
+            bounds = rate_limit_bounds(fine, quantity(path(fine)), rate)
+            return None, None, None, None, None, None, np.column_stack([np.zeros_like(bounds), bounds])
 
     q = np.asarray(q, dtype=float)
     moves = np.max(np.abs(q - q[0]))
@@ -92,16 +119,13 @@ def time_phase(q: np.ndarray, min_duration: float = 0.0, *, velocity_limits: np.
     step = np.linalg.norm(np.diff(q, axis=0), axis=1)
     keep = np.r_[True, step > 1e-9]
     s = np.r_[0.0, np.cumsum(step[step > 1e-9])]
-    coordinates = q[keep]
-    if extra is not None:
-        coordinates = np.column_stack([coordinates, np.asarray(extra, dtype=float)[keep]])
-        velocity_limits = np.r_[velocity_limits, extra_rate]
-        acceleration_limits = np.r_[acceleration_limits, 1e3]
     q = q[keep]
-    path = toppra.SplineInterpolator(s / s[-1], coordinates, bc_type="clamped")
+    path = toppra.SplineInterpolator(s / s[-1], q, bc_type="clamped")
     constraints = [toppra.constraint.JointVelocityConstraint(np.column_stack([-velocity_limits, velocity_limits])),
                    toppra.constraint.JointAccelerationConstraint(
                        np.column_stack([-acceleration_limits, acceleration_limits]))]
+    if quantity is not None:
+        constraints.append(RateLimit())
     instance = toppra.algorithm.TOPPRA(constraints, path, parametrizer="ParametrizeConstAccel",
                                        gridpoints=np.linspace(0.0, 1.0, GRID_POINTS))
     trajectory = instance.compute_trajectory(0.0, 0.0)

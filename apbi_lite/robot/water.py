@@ -76,7 +76,7 @@ def spill_tilt(fill: float) -> float:
     return low
 
 
-def head_for_flow(flow: np.ndarray) -> np.ndarray:
+def head_for_flow(flow: np.ndarray | float) -> np.ndarray:
     """The head (m) above the lip that a weir of width ``LIP_WIDTH`` needs to pass
     ``flow`` (m^3/s)."""
     weir = (2.0 / 3.0) * DISCHARGE_COEFFICIENT * LIP_WIDTH * math.sqrt(2 * GRAVITY)
@@ -91,7 +91,7 @@ def exit_direction(glass_axis: np.ndarray) -> np.ndarray:
     return d / np.linalg.norm(d, axis=-1, keepdims=True)
 
 
-def fall_time(height: np.ndarray, vz: np.ndarray) -> np.ndarray:
+def fall_time(height: np.ndarray | float, vz: np.ndarray | float) -> np.ndarray:
     """Seconds to fall ``height`` (m, >= 0) starting with vertical speed ``vz`` (m/s, up +)."""
     height = np.maximum(np.asarray(height, dtype=float), 0.0)
     return (vz + np.sqrt(vz * vz + 2 * GRAVITY * height)) / GRAVITY
