@@ -224,10 +224,11 @@ LESSONS: dict[str, Lesson] = {
         ),
         minutes=90,
         discussion=(
-            "The ballistic model lands all of the water in the glass, MuJoCo's spheres 76-77%: which would you "
-            "trust for a real pour, and what experiment would settle it?",
-            "The pour forgives 8 mm toward the robot and at least 60 mm away from it: what should that "
-            "asymmetry do to where a policy aims?",
+            "For the seed-0 policies the two verdicts agree (all of the water, 149-150 of 150 spheres), but 50 mm "
+            "to the side the ballistic stream lands none and MuJoCo's spheres a third: which would you trust "
+            "near the rim, and what experiment would settle it?",
+            "The target glass stands where the demonstrator's stream lands, 29 mm along the pour from the lip: "
+            "what would placing it under the lip instead do to the verdicts?",
             "The sample count moves the policy by millimetres, the water model moves the verdict by tens of "
             "percentage points: what should goal-directed imitation be judged on?",
             "The frame of the pouring position is the project's reading: how would another convention change "

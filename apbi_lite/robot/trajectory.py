@@ -9,11 +9,15 @@ The convention (section 5.1 leaves it open; this is the one drawn in the scene):
   The two glasses stand on the table, the target glass at ``Layout.target`` and the
   source glass, filled to ``Layout.fill`` of its height, at ``Layout.source``.
 - The policy (x, y, z) in mm is the position of the pouring glass's **lip** (the rim
-  point the water leaves from) in the **policy frame**: world-aligned axes, origin at
-  the corner (smallest x, smallest y) of the square the target glass's footprint fills,
-  at the height of its rim. The target glass's axis stands at policy (40, 40) mm, so a
-  lip at the demonstrator's (about 39, 42, 40) mm hangs over the opening's centre, 4 cm
-  above the rim.
+  point the water leaves from) in the **policy frame**: world-aligned axes, z = 0 at the
+  target glass's rim. The demonstration is taken to be a pour that went in: the target
+  glass stands where the demonstrator's stream lands (``Layout.target_in_policy``). A
+  lip at the middle of the main sensor's ranges (Table 1: 39.5, 42, 39 mm), pouring at
+  ``Layout.pour_rate_ml_s``, throws its stream ``Layout.throw`` (29 mm) along the pour
+  before it falls through the rim's plane, so the target's axis stands at policy
+  (10.9, 42) mm. (The paper names the sensors' frame but not where the glasses stand in
+  it; placing the axis under the lip instead drops the stream 10 mm inside the near
+  rim, where the physics' spheres splash over it: notebook 07.)
 - The hand grasps the glass from the side, approaching along world +y, and pours by
   turning the glass about an axis parallel to the approach **through the lip**, so that
   the lip stays at the policy point while the water runs, leading toward
@@ -36,12 +40,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 
 from apbi_lite.errors import InputError
 from apbi_lite.robot.collision import Clearance, Obstacle, clearance, scene_obstacles
 from apbi_lite.robot.kinematics import (
+    forward_kinematics,
     inverse_kinematics,
     jacobian,
     link_poses,
@@ -60,7 +66,19 @@ from apbi_lite.robot.model import (
     grasp_closure,
 )
 from apbi_lite.robot.timing import ACCELERATION_LIMITS, VELOCITY_LIMITS, TimedPhase, time_phase
-from apbi_lite.robot.water import Outcome, PourWater, full_volume, outcome, pour_water, spill_tilt, volume_below_lip
+from apbi_lite.robot.water import (
+    GRAVITY,
+    Outcome,
+    PourWater,
+    fall_time,
+    full_volume,
+    head_for_flow,
+    outcome,
+    pour_water,
+    spill_tilt,
+    volume_below_lip,
+)
+from apbi_lite.task import paper_task
 
 MAX_JOINT_STEP = math.radians(5.0)  # between consecutive waypoints
 MIN_CLEARANCE = 0.010  # m: to the table and the target glass, over the whole motion
@@ -68,6 +86,12 @@ SAMPLE_RATE = 100.0  # Hz: the timed trajectory's samples (clearance, water, JSO
 POLICY_AXES = ("x", "y", "z")
 HELD_PHASES = ("lift", "carry", "lower", "tilt", "pour", "tilt back", "raise", "return", "set down")
 LIFTED_PHASES = HELD_PHASES[1:-1]  # the held glass is clear of the table
+
+
+def demonstration() -> np.ndarray:
+    """The demonstrator's lip (mm, policy frame): the middle of the main sensor's ranges
+    (Table 1)."""
+    return paper_task().main_array().mean(axis=1)
 
 
 class UnreachablePoseError(InputError):
@@ -90,7 +114,8 @@ class Layout:
     fill: float = 0.25  # the source glass's water, as a fraction of its inner height
     pour_toward: int = -1
     pre_tilt_margin_deg: float = 5.0  # carried tilted this far short of the spill
-    hold_tilt_deg: float = 90.0  # level: past it the physics' frictionless spheres slide out (notebook 07)
+    hold_tilt_deg: float = 90.0  # level: the water model has emptied the glass
+    drain_tilt_deg: float = 2.0  # turned on past level, slowly, while held: the last of the water runs off
     reach_back: float = 0.10  # how far back along the approach the hand starts and ends
     clearance: float = 0.03  # glass bottom above the target rim while carried
     above: float = 0.05  # the pour pose is approached from this far above
@@ -98,7 +123,7 @@ class Layout:
     tilt_step_deg: float = 4.0  # waypoint spacing while tilting
     pour_rate_ml_s: float = 25.0  # the flow the tilt may push over the lip (about a 5 mm head)
     grip_time: float = 0.5
-    pour_time: float = 1.0  # hold at the full tilt
+    pour_time: float = 2.0  # held at the full tilt, turning on by ``drain_tilt_deg``
 
     @property
     def rim_height(self) -> float:
@@ -112,9 +137,24 @@ class Layout:
     def obstacles(self) -> tuple[Obstacle, Obstacle]:
         return scene_obstacles(self.table_x, self.table_y, self.table_height, self.target)
 
+    @property
+    def throw(self) -> float:
+        """How far (m) the stream carries along the pour from a lip at the demonstration's
+        height to the rim's plane: the exit speed of the pour rate's head (weir, then
+        Torricelli) times the fall time."""
+        head = head_for_flow(self.pour_rate_ml_s * 1e-6)
+        return float(np.sqrt(2 * GRAVITY * head) * fall_time(demonstration()[2] / 1000.0, 0.0))
+
+    def target_in_policy(self) -> np.ndarray:
+        """The target glass's axis (x, y, mm) in the policy frame: where the demonstrator's
+        stream falls through the rim's plane."""
+        lip = demonstration()
+        return np.array([lip[0] + self.pour_toward * self.throw * 1000.0, lip[1]])
+
     def policy_origin(self) -> np.ndarray:
         """World position of the policy frame's origin (policy (0, 0, 0) mm)."""
-        return np.array([self.target[0] - GLASS_RADIUS, self.target[1] - GLASS_RADIUS, self.rim_height])
+        axis = self.target_in_policy() / 1000.0
+        return np.array([self.target[0] - axis[0], self.target[1] - axis[1], self.rim_height])
 
     def lip_target(self, policy: dict[str, float]) -> np.ndarray:
         """World position (m) where the policy puts the lip."""
@@ -171,6 +211,8 @@ def _key_poses(layout: Layout, lip: np.ndarray) -> list[_Key]:
     carry_z = max(over_lip[2], layout.rim_height + layout.clearance + GLASS_HEIGHT / 2)
     lifted = start + [0.0, 0.0, carry_z - start[2]]
     held = layout.centre_for_lip(lip, hold)
+    drain = hold + layout.pour_toward * math.radians(layout.drain_tilt_deg)
+    drained = layout.centre_for_lip(lip, drain)
     return [
         _Key(start, 0.0, layout.reach_back, 0.0, "start"),
         _Key(start, 0.0, 0.0, 0.0, "reach"),
@@ -179,7 +221,7 @@ def _key_poses(layout: Layout, lip: np.ndarray) -> list[_Key]:
         _Key(over_lip, pre, 0.0, grip, "carry"),
         _Key(at_lip, pre, 0.0, grip, "lower"),
         _Key(held, hold, 0.0, grip, "tilt", pivot=lip),
-        _Key(held, hold, 0.0, grip, "pour", layout.pour_time),
+        _Key(drained, drain, 0.0, grip, "pour", layout.pour_time, pivot=lip),
         _Key(at_lip, pre, 0.0, grip, "tilt back", pivot=lip),
         _Key(over_lip, pre, 0.0, grip, "raise"),
         _Key(lifted, 0.0, 0.0, grip, "return"),
@@ -267,12 +309,21 @@ class Timed:
         return np.array([p in LIFTED_PHASES for p in self.phases])
 
 
-def time_waypoints(waypoints: Waypoints, q: np.ndarray, layout: Layout,
-                   known: dict[str, TimedPhase] | None = None) -> Timed:
+def poured_volume(q: np.ndarray, fill: float) -> np.ndarray:
+    """The volume (m^3) a glass filled to ``fill`` has poured at its tilt when the arm
+    holds it at joint angles ``q`` (m, 7) (by forward kinematics; the tilt's poured volume
+    is what its rate limit bounds)."""
+    glass = fixed_offset(SHOULDER_LINK)[:3, :3] @ forward_kinematics(q)[:, :3, :3] @ fixed_offset(GLASS_LINK)[:3, :3]
+    tilt = np.arccos(np.clip(glass[:, 2, 2], -1.0, 1.0))
+    water = fill * full_volume()
+    return water - np.minimum(volume_below_lip(tilt), water)
+
+
+def time_waypoints(waypoints: Waypoints, q: np.ndarray, layout: Layout) -> Timed:
     """Time every phase of the waypoints' joint path ``q`` (n, 7) rest to rest and sample
     the whole at ``SAMPLE_RATE``. While the glass tilts toward the pour, the volume the
     tilt brings over the lip (:func:`~apbi_lite.robot.water.volume_below_lip`) is held
-    to ``layout.pour_rate_ml_s``. Phases in ``known`` keep the timing given there."""
+    to ``layout.pour_rate_ml_s``."""
     phases = waypoints.phases
     order = list(dict.fromkeys(phases[1:]))
     rows_t, rows = [], []
@@ -281,15 +332,9 @@ def time_waypoints(waypoints: Waypoints, q: np.ndarray, layout: Layout,
     for phase in order:
         idx = [i for i, p in enumerate(phases) if p == phase]
         span = [idx[0] - 1, *idx]  # from where the previous phase left off
-        if known and phase in known:
-            timed = known[phase]
-        else:
-            poured = None
-            if phase == "tilt":
-                water = layout.fill * full_volume()
-                poured = water - np.minimum(volume_below_lip(waypoints.tilts[span]), water)
-            timed = time_phase(q[span], waypoints.durations.get(phase, 0.0), extra=poured,
-                               extra_rate=layout.pour_rate_ml_s * 1e-6)
+        poured = partial(poured_volume, fill=layout.fill) if phase == "tilt" else None
+        timed = time_phase(q[span], waypoints.durations.get(phase, 0.0), quantity=poured,
+                           rate=layout.pour_rate_ml_s * 1e-6)
         timings.append((phase, timed))
         count = max(1, math.ceil(timed.duration * SAMPLE_RATE))
         local = np.arange(count) * (timed.duration / count)  # evenly, at least SAMPLE_RATE, no sliver at the end
@@ -452,11 +497,6 @@ def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: in
     position, rotation = pose_errors(q, targets)
 
     timed, link_world, water = _time_and_pour(policy, layout, waypoints, q)
-    limit = layout.pour_rate_ml_s * 1e-6
-    if water.peak_flow() > limit:  # toppra bounds the planned volume between waypoints; the arm's is steeper
-        timings = dict(timed.phase_timings)
-        waypoints.durations["tilt"] = timings.pop("tilt").duration * water.peak_flow() / limit * 1.02
-        timed, link_world, water = _time_and_pour(policy, layout, waypoints, q, timings)
     found = clearance(link_world, timed.held, timed.lifted, layout.obstacles())
     if found.min_mm < MIN_CLEARANCE * 1000:
         worst = found.worst
@@ -473,12 +513,10 @@ def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: in
     )
 
 
-def _time_and_pour(policy: dict[str, float], layout: Layout, waypoints: Waypoints, q: np.ndarray,
-                   known: dict[str, TimedPhase] | None = None):
-    """Time the joint path (keeping the phases timed in ``known``), place every link at
-    every sample, and run the water model."""
+def _time_and_pour(policy: dict[str, float], layout: Layout, waypoints: Waypoints, q: np.ndarray):
+    """Time the joint path, place every link at every sample, and run the water model."""
     try:
-        timed = time_waypoints(waypoints, q, layout, known)
+        timed = time_waypoints(waypoints, q, layout)
     except RuntimeError as exc:
         raise UnreachablePoseError("policy", f"{_name(policy)}: {exc}") from None
     link_world = link_poses(timed.q, timed.closures)

@@ -119,8 +119,8 @@ def test_the_joint_sliders_teleoperate_the_arm(explorer, sent):
     explorer.point["y"].value = 43.0
     lip = explorer.view.lip
     sent.clear()
-    explorer.joints[0].value += 10.0  # the base joint turns the whole arm about the vertical axis
-    turn = math.radians(10.0)
+    explorer.joints[0].value -= 10.0  # the base joint turns the whole arm about the vertical axis
+    turn = math.radians(-10.0)  # (away from its limit: the pour holds joint 1 at 140 of its 149 degrees)
     rotated = np.array([[math.cos(turn), -math.sin(turn), 0.0], [math.sin(turn), math.cos(turn), 0.0],
                         [0.0, 0.0, 1.0]]) @ lip
     assert np.allclose(explorer.view.lip, rotated, atol=1e-6)
@@ -158,10 +158,12 @@ def test_what_notebook_07_tells_a_student_to_try(trajectory):
     """Section 8's three suggestions give what its prose says they give."""
     tried = PourExplorer(trajectory, apbi_lite.paper_task())
     try:
-        tried.point["x"].value = 27.0
-        assert "lands 56% of its water inside (misses the glass)" in tried.status.value
+        tried.point["x"].value = -3.0
+        assert "lands 0% of its water inside (misses the glass)" in tried.status.value
         tried.point["x"].value = 67.0
         assert "lands 100% of its water inside (pours into the glass)" in tried.status.value
+        tried.point["x"].value = 77.0
+        assert "lands 0% of its water inside (misses the glass)" in tried.status.value
         tried.point["x"].value = 550.0
         assert tried.point["x"].max == 550.0 and "is out of reach" in tried.status.value
         tried.point["x"].value = 37.0
