@@ -16,8 +16,8 @@ The convention (section 5.1 leaves it open; this is the one drawn in the scene):
   ``Layout.pour_rate_ml_s``, throws its stream ``Layout.throw`` (29 mm) along the pour
   before it falls through the rim's plane, so the target's axis stands at policy
   (10.9, 42) mm. (The paper names the sensors' frame but not where the glasses stand in
-  it; placing the axis under the lip instead drops the stream 10 mm inside the near
-  rim, where the physics' spheres splash over it: notebook 07.)
+  it; placing the axis under the lip instead drops the stream about 10 mm inside the
+  near rim, where a quarter or more of the physics' spheres miss the opening: notebook 07.)
 - The hand grasps the glass from the side, approaching along world +y, and pours by
   turning the glass about an axis parallel to the approach **through the lip**, so that
   the lip stays at the policy point while the water runs, leading toward
