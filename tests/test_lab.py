@@ -17,7 +17,6 @@ import os
 import secrets
 import shutil
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -32,6 +31,7 @@ from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
 from apbi_lite.book import notebook_paths
 from apbi_lite.widgets import METADATA_KEY
+from tests.conftest import free_port
 
 ROOT = Path(__file__).resolve().parents[1]
 PATHS = notebook_paths(ROOT / "notebooks")
@@ -51,12 +51,6 @@ SETTINGS = {
     "@jupyterlab/apputils-extension/notification.jupyterlab-settings": {"fetchNews": "false",
                                                                          "checkForUpdates": False},
 }
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 class Lab:

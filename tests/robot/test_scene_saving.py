@@ -5,7 +5,6 @@ the explorer's output keeps only its picture and text (tests/test_saving.py)."""
 
 import json
 import os
-import socket
 import subprocess
 import sys
 import time
@@ -18,6 +17,7 @@ import pytest
 from apbi_lite.book import COMMITTED_EXPLORER
 from apbi_lite.robot.scene import embed, notebook_html, strip_scenes
 from apbi_lite.widgets import METADATA_KEY, WIDGET_VIEW
+from tests.conftest import free_port
 
 ROOT = Path(__file__).resolve().parents[2]
 NOTEBOOK = ROOT / "notebooks" / "07_arm_pour.ipynb"
@@ -73,16 +73,10 @@ def test_the_hook_leaves_other_files_and_notebooks_without_a_scene_alone(monkeyp
     assert model["content"] == json.loads(nbformat.writes(nb))
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 def test_a_notebook_saved_through_the_configured_server_leaves_the_scene_out(ran_in_lab, tmp_path):
     """A Jupyter server started as ``make lab`` starts it (JUPYTER_CONFIG_PATH=jupyter-config)
     saves the notebook run in the browser without the scene."""
-    port, token = _free_port(), "test-token"
+    port, token = free_port(), "test-token"
     env = {**os.environ, "JUPYTER_CONFIG_PATH": str(ROOT / "jupyter-config"), "JUPYTER_RUNTIME_DIR": str(tmp_path),
            "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
     server = subprocess.Popen([sys.executable, "-m", "jupyter_server", "--allow-root", "--ServerApp.ip=127.0.0.1",
