@@ -114,6 +114,24 @@ def _text(value: Any) -> str:
     return str(value)
 
 
+def fixed_control(label: str, value: Any) -> str:
+    """A control as the static book shows it when it cannot act: disabled, at its value."""
+    return (f'<label class="apbi-explorer-fixed">{html.escape(label)} <input type="text" disabled '
+            f'value="{html.escape(_text(value))}"></label>')
+
+
+def static_markup(rows: list[str], caption: str, alt: str, picture: str, after: str = "",
+                  grid: bool = False) -> str:
+    """The static book's markup of an explorer: its controls (``rows``), the caption, the
+    figure (``picture``, base64 PNG) and what follows it (``after``); ``grid`` marks an
+    explorer whose lists swap figures (the book's script looks for it)."""
+    return (f'<div class="apbi-explorer"{" data-grid" if grid else ""}>'
+            f'<div class="apbi-explorer-controls">{"".join(rows)}</div>'
+            f'<p class="apbi-explorer-caption">{caption}</p>'
+            f'<img class="apbi-explorer-figure" alt="{html.escape(alt)}" src="data:image/png;base64,{picture}">'
+            f"{after}</div>")
+
+
 class Explorer:
     """Controls above a figure, redrawn in place by ``update(fig, **values)``.
 
@@ -239,8 +257,7 @@ class Explorer:
                                   for v in self.grid[name])
                 rows.append(f'<label>{label} <select data-control="{html.escape(name)}">{options}</select></label>')
             else:
-                rows.append(f'<label class="apbi-explorer-fixed">{label} <input type="text" disabled '
-                            f'value="{html.escape(_text(control.value))}"></label>')
+                rows.append(fixed_control(control.description or name, control.value))
         figures = self.grid_figures() if with_grid and self.grid else {}
         caption = GRID_CAPTION if figures else NEEDS_KERNEL
         data = (f'<script type="application/json" class="apbi-explorer-figures">{json.dumps(figures)}</script>'
@@ -249,11 +266,7 @@ class Explorer:
         # that picking a value swaps a figure of the same size
         start = "|".join(str(self.grid[n].index(self.controls[n].value)) for n in self.grid)
         src = figures.get(start) or base64.b64encode(self.first).decode()
-        return (f'<div class="apbi-explorer"{" data-grid" if figures else ""}>'
-                f'<div class="apbi-explorer-controls">{"".join(rows)}</div>'
-                f'<p class="apbi-explorer-caption">{caption}</p>'
-                f'<img class="apbi-explorer-figure" alt="{html.escape(self.title)}" src="data:image/png;base64,{src}">'
-                f"{data}</div>")
+        return static_markup(rows, caption, self.title, src, after=data, grid=bool(figures))
 
     def _repr_mimebundle_(self, include=None, exclude=None):
         data = dict(self.view._repr_mimebundle_(include=include, exclude=exclude) or {})

@@ -4,8 +4,8 @@ a time (teleoperation) and watch the lip and the stream follow.
 
 The scene is drawn once (:func:`apbi_lite.robot.scene.draw_scene`); a move only sends
 the links', the glass's and the stream's new transforms. A moved pour point is solved at
-the pour's full tilt (the hold), warm-started from the arm's current posture, and its
-verdict is the planned pour moved rigidly there (:func:`apbi_lite.robot.tolerance.shifted_shares`),
+the start of the pour's hold (the glass level), warm-started from the arm's current
+posture, and its verdict is the planned pour moved rigidly there (:func:`apbi_lite.robot.tolerance.shifted_shares`),
 as in the tolerance map. The stream drawn leaves the lip along the glass's axis at the
 pour's peak exit speed whenever the glass is tilted past the spill tilt of its fill (the
 project's reading, for the picture; the planned pour's water is in ``water``).
@@ -20,7 +20,6 @@ disabled beside a note that says so; opening a new explorer closes the previous 
 from __future__ import annotations
 
 import base64
-import html
 import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, ClassVar
@@ -49,7 +48,7 @@ from apbi_lite.robot.water import (
     spill_tilt,
     stream_points,
 )
-from apbi_lite.widgets import METADATA_KEY, NEEDS_KERNEL, png, slider
+from apbi_lite.widgets import METADATA_KEY, NEEDS_KERNEL, fixed_control, png, slider, static_markup
 
 if TYPE_CHECKING:
     import meshcat
@@ -83,7 +82,7 @@ class ArmView:
 
 class PourExplorer:
     """Controls (the pour point in mm, the seven joints in degrees) and a live meshcat view
-    of ``trajectory``'s scene, starting at its hold (the full tilt)."""
+    of ``trajectory``'s scene, starting at its hold (the glass level)."""
 
     _open: ClassVar[PourExplorer | None] = None
 
@@ -137,7 +136,7 @@ class PourExplorer:
     # --- what a move computes ---------------------------------------------------------
 
     def pour_pose(self, policy: dict[str, float]) -> np.ndarray:
-        """The flange pose (shoulder frame) that holds the glass at the full tilt with its
+        """The flange pose (shoulder frame) that holds the glass level with its
         lip at ``policy`` (mm, policy frame): the pour's own hold pose, moved."""
         layout = self.trajectory.layout
         centre = layout.centre_for_lip(layout.lip_target(policy), layout.hold_tilt)
@@ -290,16 +289,10 @@ class PourExplorer:
         return fig
 
     def static_html(self, picture: str) -> str:
-        """The explorer as the static book shows it (the markup of
-        :meth:`apbi_lite.widgets.Explorer.static_html` with no grid): the controls disabled
-        at their values, the caption that it needs a kernel, the picture (base64 PNG) and
-        the status line."""
-        rows = "".join(f'<label class="apbi-explorer-fixed">{html.escape(c.description)} <input type="text" '
-                       f'disabled value="{c.value:g}"></label>' for c in (*self.point.values(), *self.joints))
-        return (f'<div class="apbi-explorer"><div class="apbi-explorer-controls">{rows}</div>'
-                f'<p class="apbi-explorer-caption">{NEEDS_KERNEL}</p>'
-                f'<img class="apbi-explorer-figure" alt="3-D pour explorer" src="data:image/png;base64,{picture}">'
-                f"<p>{self.status.value}</p></div>")
+        """The explorer as the static book shows it: the controls disabled at their values,
+        the caption that it needs a kernel, the picture (base64 PNG) and the status line."""
+        rows = [fixed_control(c.description, c.value) for c in (*self.point.values(), *self.joints)]
+        return static_markup(rows, NEEDS_KERNEL, "3-D pour explorer", picture, after=f"<p>{self.status.value}</p>")
 
     def _repr_mimebundle_(self, include=None, exclude=None):
         """The controls and the viewer; where widgets do not render (a committed notebook,

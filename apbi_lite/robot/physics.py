@@ -24,8 +24,8 @@ glass count as not poured in (``in_source``).
 The glass tilts to level (90 degrees, ``Layout.hold_tilt_deg``), where the water model
 has emptied it, and while held turns on slowly by ``Layout.drain_tilt_deg`` (2 degrees
 over 2 s): held level, a row of spheres stays lying along the glass's wall (measured
-with MuJoCo 4.1.0 on the 300-sample pour held level for 1 s: 129 of 150 spheres in the
-target and 21 left in the source glass; turning on by 2 degrees over 2 s: 150 and 0).
+with MuJoCo 4.1.0 on the 300-sample pour, held for 2 s: level, 131 of 150 spheres end
+in the target and 18 stay in the source glass; turning on by 2 degrees, 149 and 0).
 mujoco is imported on first use.
 """
 
@@ -138,9 +138,11 @@ def _start_positions(glass: np.ndarray, particles: int, rng: np.random.Generator
     heights = np.arange(-GLASS_HEIGHT / 2 + WALL_THICKNESS + PARTICLE_RADIUS + 0.001, GLASS_HEIGHT / 2, spacing)
     lattice = np.array([(x, y, z) for x in grid for y in grid for z in heights if math.hypot(x, y) <= inner])
     world = lattice @ glass[:3, :3].T + glass[:3, 3]
-    # points level with each other across the tilt axis (the lattice's x) fill from the
-    # middle out, so the top layer is symmetric about the plane the glass tilts in
-    lowest = world[np.lexsort((np.abs(lattice[:, 0]), np.round(world[:, 2], 9)))[:particles]]
+    # heights without the glass's micro-radian roll about its axis (the IK's), so that
+    # points differing only across the tilt axis (the lattice's x) tie exactly; ties fill
+    # from the middle out, and the top layer is symmetric about the plane the glass tilts in
+    height = lattice[:, 1:] @ glass[2, 1:3]
+    lowest = world[np.lexsort((np.abs(lattice[:, 0]), height))[:particles]]
     return lowest + rng.uniform(-0.02, 0.02, lowest.shape) * PARTICLE_RADIUS
 
 

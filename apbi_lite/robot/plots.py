@@ -67,9 +67,9 @@ def landing_figure(pours: dict[str, PourTrajectory], task: Task) -> Figure:
 
     fig, (top, flow) = plt.subplots(1, 2, figsize=(14, 5.4), constrained_layout=True,
                                     gridspec_kw={"width_ratios": [1.1, 1]})
-    centre = GLASS_RADIUS * 1000.0
-    top.add_patch(Circle((centre, centre), GLASS_RADIUS * 1000, fc="0.93", ec="0.5", label="target glass (rim)"))
-    top.add_patch(Circle((centre, centre), INNER_RADIUS * 1000, fc="white", ec="tab:cyan", ls="--",
+    centre = tuple(next(iter(pours.values())).layout.target_in_policy())
+    top.add_patch(Circle(centre, GLASS_RADIUS * 1000, fc="0.93", ec="0.5", label="target glass (rim)"))
+    top.add_patch(Circle(centre, INNER_RADIUS * 1000, fc="white", ec="tab:cyan", ls="--",
                          label="its opening (lands inside)"))
     for i, sensor in enumerate((task.main, *task.observers)):
         colour, label = ("tab:red", "main sensor (the demonstrator)") if i == 0 else ("tab:blue", "observer sensors")
@@ -83,8 +83,9 @@ def landing_figure(pours: dict[str, PourTrajectory], task: Task) -> Figure:
         (line,) = top.plot(*lip[:2], marker=marker, ls="none",
                            label=f"{name}: lip; {pour.outcome.landed_share:.0%} lands inside")
         top.plot(landed[:, 0], landed[:, 1], color=line.get_color(), lw=2.5, alpha=0.7)
-    top.set(xlabel="policy x (mm)", ylabel="policy y (mm)", aspect="equal", xlim=(-25, 110), ylim=(-10, 100),
+    top.set(xlabel="policy x (mm)", ylabel="policy y (mm)", aspect="equal",
             title="Top view: lips (markers) and where their water crosses the rim plane (lines)")
+    top.margins(0.05)  # the glass, the sensors and the lips, all in view
     top.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     first = next(iter(pours.values()))
     water = first.water

@@ -87,7 +87,10 @@ def time_phase(q: np.ndarray, min_duration: float = 0.0, *, velocity_limits: np.
     the limits allow but no faster than ``min_duration`` seconds.
 
     ``quantity`` maps joint angles (m, 7) to a quantity that changes along the path (the
-    volume poured, m^3) whose rate must stay within ``rate`` (units per second)."""
+    volume poured, m^3) whose rate must stay within ``rate`` (units per second, positive
+    and finite). A move under ``TINY_MOVE``, timed as one cubic, ignores it."""
+    if quantity is not None and not 0.0 < rate < np.inf:
+        raise ValueError(f"rate: must be positive and finite to limit a quantity, got {rate}")
     import toppra
     import toppra.algorithm
     import toppra.constraint

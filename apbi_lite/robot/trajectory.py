@@ -16,8 +16,8 @@ The convention (section 5.1 leaves it open; this is the one drawn in the scene):
   ``Layout.pour_rate_ml_s``, throws its stream ``Layout.throw`` (29 mm) along the pour
   before it falls through the rim's plane, so the target's axis stands at policy
   (10.9, 42) mm. (The paper names the sensors' frame but not where the glasses stand in
-  it; placing the axis under the lip instead drops the stream about 10 mm inside the
-  near rim, where a quarter or more of the physics' spheres miss the opening: notebook 07.)
+  it. This project's earlier reading put the axis at (40, 40) mm, about under the
+  demonstrator's lip, so that the stream fell within 8 mm of the opening's near edge.)
 - The hand grasps the glass from the side, approaching along world +y, and pours by
   turning the glass about an axis parallel to the approach **through the lip**, so that
   the lip stays at the policy point while the water runs, leading toward
@@ -76,7 +76,8 @@ from apbi_lite.robot.water import (
     outcome,
     pour_water,
     spill_tilt,
-    volume_below_lip,
+    tilt_of,
+    water_held,
 )
 from apbi_lite.task import paper_task
 
@@ -123,7 +124,7 @@ class Layout:
     tilt_step_deg: float = 4.0  # waypoint spacing while tilting
     pour_rate_ml_s: float = 25.0  # the flow the tilt may push over the lip (about a 5 mm head)
     grip_time: float = 0.5
-    pour_time: float = 2.0  # held at the full tilt, turning on by ``drain_tilt_deg``
+    pour_time: float = 2.0  # held from level, turning on by ``drain_tilt_deg``
 
     @property
     def rim_height(self) -> float:
@@ -141,7 +142,8 @@ class Layout:
     def throw(self) -> float:
         """How far (m) the stream carries along the pour from a lip at the demonstration's
         height to the rim's plane: the exit speed of the pour rate's head (weir, then
-        Torricelli) times the fall time."""
+        Torricelli) times the fall time. The demonstration is Table 1's main sensor's,
+        whatever task a policy is solved for: the frame is the scene's, not the task's."""
         head = head_for_flow(self.pour_rate_ml_s * 1e-6)
         return float(np.sqrt(2 * GRAVITY * head) * fall_time(demonstration()[2] / 1000.0, 0.0))
 
@@ -314,9 +316,7 @@ def poured_volume(q: np.ndarray, fill: float) -> np.ndarray:
     holds it at joint angles ``q`` (m, 7) (by forward kinematics; the tilt's poured volume
     is what its rate limit bounds)."""
     glass = fixed_offset(SHOULDER_LINK)[:3, :3] @ forward_kinematics(q)[:, :3, :3] @ fixed_offset(GLASS_LINK)[:3, :3]
-    tilt = np.arccos(np.clip(glass[:, 2, 2], -1.0, 1.0))
-    water = fill * full_volume()
-    return water - np.minimum(volume_below_lip(tilt), water)
+    return fill * full_volume() - water_held(tilt_of(glass[:, :, 2]), fill)
 
 
 def time_waypoints(waypoints: Waypoints, q: np.ndarray, layout: Layout) -> Timed:
@@ -375,7 +375,7 @@ class PourTrajectory:
 
     @property
     def lip(self) -> np.ndarray:
-        """The lip at the full tilt (the hold), as the arm puts it."""
+        """The lip at the start of the hold (the glass level), as the arm puts it."""
         return self.water.lips[self.timed.phases.index("pour")]
 
     @property

@@ -76,6 +76,18 @@ def spill_tilt(fill: float) -> float:
     return low
 
 
+def tilt_of(axes: np.ndarray) -> np.ndarray:
+    """The tilt (rad from vertical) of glasses whose axes (..., 3, bottom to mouth) are given."""
+    axes = np.asarray(axes, dtype=float)
+    return np.arccos(np.clip(axes[..., 2] / np.linalg.norm(axes, axis=-1), -1.0, 1.0))
+
+
+def water_held(tilt: np.ndarray, fill: float) -> np.ndarray:
+    """The water (m^3) a glass filled to ``fill`` still holds at ``tilt`` (rad), if it has
+    not been tilted further before."""
+    return np.minimum(volume_below_lip(tilt), fill * full_volume())
+
+
 def head_for_flow(flow: np.ndarray | float) -> np.ndarray:
     """The head (m) above the lip that a weir of width ``LIP_WIDTH`` needs to pass
     ``flow`` (m^3/s)."""
@@ -169,9 +181,7 @@ def pour_water(times: np.ndarray, lips: np.ndarray, axes: np.ndarray, fill: floa
     at ``rim_height``."""
     times = np.asarray(times, dtype=float)
     axes = np.asarray(axes, dtype=float)
-    tilt = np.arccos(np.clip(axes[:, 2] / np.linalg.norm(axes, axis=1), -1.0, 1.0))
-    water = fill * full_volume()
-    remaining = np.minimum.accumulate(np.minimum(volume_below_lip(tilt), water))
+    remaining = np.minimum.accumulate(water_held(tilt_of(axes), fill))
     poured = np.r_[0.0, -np.diff(remaining)]  # what leaves between the previous sample and this one
     flow = poured / np.r_[np.inf, np.maximum(np.diff(times), 1e-12)]
     speed = np.sqrt(2 * GRAVITY * head_for_flow(flow))

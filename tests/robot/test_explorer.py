@@ -95,7 +95,7 @@ def test_moving_the_pour_point_solves_ik_and_only_moves_the_scene(explorer, sent
     layout = trajectory.layout
     goal = layout.lip_target({"x": 37.0, "y": 80.0, "z": 40.0})
     assert np.linalg.norm(_lip(explorer, explorer.view.q) - goal) < 1e-3  # the lip is where the slider put it
-    assert math.degrees(explorer.view.tilt) == pytest.approx(layout.hold_tilt_deg, abs=1.0)  # at the full tilt
+    assert math.degrees(explorer.view.tilt) == pytest.approx(layout.hold_tilt_deg, abs=1.0)  # level, as the hold starts
     assert explorer.status.value.startswith("pour point (37, 80, 40) mm: IK reaches the pour pose within")
     assert "misses the glass" in explorer.status.value  # 37 mm off sideways: the tolerance map's verdict too
     assert [c.value for c in explorer.joints] == pytest.approx(np.degrees(explorer.view.q))

@@ -21,6 +21,8 @@ def test_the_stored_policies_are_the_solvers(rows):
     assert by_name["closed form"] == pytest.approx(apbi_lite.solve(task, method="closed-form").policy)
     default = by_name["300 samples (seed 0)"]
     assert by_name["300, moved 50 mm in -y"] == {**default, "y": default["y"] - 50}
+    assert by_name["300, moved 40 mm in -x"] == {**default, "x": default["x"] - 40}
+    assert by_name["300, moved 40 mm in +x"] == {**default, "x": default["x"] + 40}
 
 
 #: How far MuJoCo's count of 150 spheres may move between its releases: the spheres'
@@ -34,9 +36,10 @@ def test_every_stored_row_is_recomputed(rows):
     for stored, now in zip(rows, fresh):
         assert now["name"] == stored["name"]
         if now["mujoco"] == stored["mujoco"]:
-            assert now["in_target"] == stored["in_target"]
+            assert (now["in_target"], now["in_source"]) == (stored["in_target"], stored["in_source"])
         else:
             assert abs(now["in_target"] - stored["in_target"]) <= COUNT_ACROSS_RELEASES
+            assert abs(now["in_source"] - stored["in_source"]) <= COUNT_ACROSS_RELEASES
         assert now["min_clearance_mm"] == pytest.approx(stored["min_clearance_mm"], abs=0.01)
         assert now["landed_share"] == pytest.approx(stored["landed_share"], abs=1e-4)
 

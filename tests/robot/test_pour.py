@@ -14,7 +14,7 @@ from apbi_lite.errors import InputError
 from apbi_lite.robot import Layout, UnreachablePoseError, plan_pour
 from apbi_lite.robot.model import urdf_text
 from apbi_lite.robot.plots import landing_figure, motion_figure, tolerance_figure
-from apbi_lite.robot.timing import ACCELERATION_LIMITS, RATE_SAMPLES, VELOCITY_LIMITS, rate_limit_bounds
+from apbi_lite.robot.timing import ACCELERATION_LIMITS, RATE_SAMPLES, VELOCITY_LIMITS, rate_limit_bounds, time_phase
 from apbi_lite.robot.tolerance import fill_shares, picks_that_pour_in, share_map, shifted_shares, tolerance_radius
 from apbi_lite.robot.trajectory import CollisionError
 from apbi_lite.robot.water import (
@@ -105,15 +105,23 @@ def _policy_origin(layout: Layout) -> np.ndarray:
 
 
 def test_the_rate_limit_holds_a_kinked_quantity_from_either_side():
-    # v(s) = 0 up to s = 0.3, then 2 per unit s: at most rate / 2 of path speed wherever
-    # either neighbouring interval has the slope, and the cap (10^4 lengths per second)
-    # where neither has
+    # v(s) = 0 up to s = 0.35, between grid points, then 2 per unit s: at most rate / 2 of
+    # path speed wherever either neighbouring interval has the slope anywhere in it, and
+    # the cap (10^4 lengths per second) where neither has. Sampled only at the grid
+    # points, the interval holding the kink would seem half as steep.
     grid = np.linspace(0.0, 1.0, 11)
     fine = np.linspace(0.0, 1.0, 10 * RATE_SAMPLES + 1)
-    bounds = rate_limit_bounds(fine, 2.0 * np.maximum(fine - 0.3, 0.0), 1.0)
+    bounds = rate_limit_bounds(fine, 2.0 * np.maximum(fine - 0.35, 0.0), 1.0)
     assert bounds.shape == grid.shape
     np.testing.assert_allclose(bounds[3:], 0.25)
     np.testing.assert_allclose(bounds[:3], 1e8)
+
+
+@pytest.mark.parametrize("rate", [np.inf, 0.0, -1.0])
+def test_a_rate_limit_needs_a_positive_finite_rate(rate):
+    path = np.linspace(0.0, 0.5, 5)[:, None] * np.ones(7)
+    with pytest.raises(ValueError, match="^rate: must be positive and finite"):
+        time_phase(path, quantity=lambda q: q[:, 0], rate=rate)
 
 
 def test_the_target_stands_where_the_demonstrators_stream_lands():
@@ -125,13 +133,13 @@ def test_the_target_stands_where_the_demonstrators_stream_lands():
 
 def test_the_lip_stays_at_the_policy_point_while_the_glass_tilts(pour):
     layout = Layout()
-    corner = _policy_origin(layout)
+    origin = _policy_origin(layout)
     tilting = [i for i, p in enumerate(pour.timed.phases) if p in ("tilt", "pour", "tilt back")]
     tilts = []
     for i in tilting:
         centre, axis, side = glass_from_q(pour.timed.q[i])
         lip = centre + HEIGHT / 2 * axis + RADIUS * layout.pour_toward * side
-        np.testing.assert_allclose((lip - corner) * 1000, [37.0, 42.0, 40.0], atol=2.0)
+        np.testing.assert_allclose((lip - origin) * 1000, [37.0, 42.0, 40.0], atol=2.0)
         tilts.append(math.degrees(math.acos(axis[2])))
     assert max(tilts) == pytest.approx(layout.hold_tilt_deg + layout.drain_tilt_deg, abs=0.5)
     assert min(tilts) < math.degrees(spill_tilt(layout.fill))
@@ -238,7 +246,7 @@ def test_the_water_is_conserved_and_lands_where_ballistics_says(pour):
     assert water.remaining[-1] == pytest.approx(0.0, abs=1e-9)  # past 90 degrees the glass is empty
     missed = water.poured[~water.inside].sum()
     assert water.in_target[-1] + missed == pytest.approx(water.poured_volume)
-    assert water.peak_flow() <= layout.pour_rate_ml_s * 1e-6 * 1.001  # the tilt is timed to this flow
+    assert water.peak_flow(window=0.01) <= layout.pour_rate_ml_s * 1e-6 * 1.001  # the tilt is timed to this flow
     # ... and no slower than it needs: the tilt takes little more than the water at that flow
     tilt = pour.timed.times[np.array(pour.timed.phases) == "tilt"]
     assert tilt[-1] - tilt[0] < water.poured_volume / (layout.pour_rate_ml_s * 1e-6) + 1.0
@@ -359,6 +367,15 @@ def test_the_figures_are_titled_and_labelled_with_units(pour):
         assert all("(deg" in ax.get_ylabel() for ax in motion.axes)
         landing = landing_figure({"300 samples": pour}, apbi_lite.paper_task())
         assert "(mm)" in landing.axes[0].get_xlabel() and landing.axes[1].get_xlabel() == "time (s)"
+        from matplotlib.patches import Circle
+
+        glass = next(p for p in landing.axes[0].patches if isinstance(p, Circle))
+        layout = Layout()
+        axis = (np.array(layout.target) - _policy_origin(layout)[:2]) * 1000
+        np.testing.assert_allclose(glass.center, axis, atol=1e-6)  # drawn where it stands
+        (x0, x1), (y0, y1) = landing.axes[0].get_xlim(), landing.axes[0].get_ylim()
+        r = RADIUS * 1000
+        assert x0 < axis[0] - r and x1 > axis[0] + r and y0 < axis[1] - r and y1 > axis[1] + r
         errors, shares = share_map(pour, span_mm=10, step_mm=5)
         tolerance = tolerance_figure(errors, shares, pour, {"300": np.array([[37.0, 42.0, 40.0]])},
                                      {1.0: shares[1]})
