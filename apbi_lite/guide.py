@@ -225,12 +225,12 @@ LESSONS: dict[str, Lesson] = {
         minutes=90,
         discussion=(
             "For the seed-0 policies the two verdicts agree (all of the water, 149-150 of 150 spheres), but 50 mm "
-            "to the side the ballistic stream lands none and MuJoCo's spheres a third: which would you trust "
+            "to the side the ballistic stream lands none and MuJoCo's spheres 38%: which would you trust "
             "near the rim, and what experiment would settle it?",
             "The target glass stands where the demonstrator's stream lands, 29 mm along the pour from the lip: "
             "what would placing it under the lip instead do to the verdicts?",
-            "The sample count moves the policy by millimetres, the water model moves the verdict by tens of "
-            "percentage points: what should goal-directed imitation be judged on?",
+            "For seed 0 the sample count moves the policy by 4.3 mm, while a glass 30% full instead of 25% lands "
+            "only 84.3% of its water: what should goal-directed imitation be judged on?",
             "The frame of the pouring position is the project's reading: how would another convention change "
             "the verdicts?",
         ),

@@ -251,8 +251,8 @@ class Explorer:
         figures (``with_grid``), every other control disabled, and a caption."""
         rows = []
         for name, control in self.controls.items():
-            label = html.escape(control.description or name)
             if with_grid and name in self.grid:
+                label = html.escape(control.description or name)
                 options = "".join(f'<option{" selected" if v == control.value else ""}>{html.escape(_text(v))}</option>'
                                   for v in self.grid[name])
                 rows.append(f'<label>{label} <select data-control="{html.escape(name)}">{options}</select></label>')

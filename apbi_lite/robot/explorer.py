@@ -47,6 +47,7 @@ from apbi_lite.robot.water import (
     rim_crossings,
     spill_tilt,
     stream_points,
+    tilt_of,
 )
 from apbi_lite.widgets import METADATA_KEY, NEEDS_KERNEL, fixed_control, png, slider, static_markup
 
@@ -159,7 +160,7 @@ class PourExplorer:
         glass = link_world[GLASS_LINK]
         lip = (glass @ np.append(layout.lip_offset(), 1.0))[:3]
         axis = glass[:3, 2]
-        tilt = float(np.arccos(np.clip(axis[2], -1.0, 1.0)))
+        tilt = float(tilt_of(axis))
         if tilt < self._spill:
             return ArmView(np.array(q, dtype=float), link_world, lip, tilt, None, False)
         velocity = self._speed * exit_direction(axis)

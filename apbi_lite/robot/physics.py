@@ -24,8 +24,8 @@ glass count as not poured in (``in_source``).
 The glass tilts to level (90 degrees, ``Layout.hold_tilt_deg``), where the water model
 has emptied it, and while held turns on slowly by ``Layout.drain_tilt_deg`` (2 degrees
 over 2 s): held level, a row of spheres stays lying along the glass's wall (measured
-with MuJoCo 4.1.0 on the 300-sample pour, held for 2 s: level, 131 of 150 spheres end
-in the target and 18 stay in the source glass; turning on by 2 degrees, 149 and 0).
+with MuJoCo 4.1.0 on the 300-sample pour, held for 2 s: level, 133 of 150 spheres end
+in the target and 15 stay in the source glass; turning on by 2 degrees, 149 and 0).
 mujoco is imported on first use.
 """
 
@@ -134,13 +134,15 @@ def _start_positions(glass: np.ndarray, particles: int, rng: np.random.Generator
     of the tilted glass, as the water does), jittered by a fiftieth of a radius."""
     spacing = 2.1 * PARTICLE_RADIUS
     inner = INNER_RADIUS - PARTICLE_RADIUS - 0.001
-    grid = np.arange(-inner, inner + 1e-9, spacing)
+    count = int(2 * inner / spacing) + 1
+    grid = (np.arange(count) - (count - 1) / 2) * spacing  # centred on the axis
     heights = np.arange(-GLASS_HEIGHT / 2 + WALL_THICKNESS + PARTICLE_RADIUS + 0.001, GLASS_HEIGHT / 2, spacing)
     lattice = np.array([(x, y, z) for x in grid for y in grid for z in heights if math.hypot(x, y) <= inner])
     world = lattice @ glass[:3, :3].T + glass[:3, 3]
     # heights without the glass's micro-radian roll about its axis (the IK's), so that
     # points differing only across the tilt axis (the lattice's x) tie exactly; ties fill
-    # from the middle out, and the top layer is symmetric about the plane the glass tilts in
+    # from the middle out, so that on the centred lattice the top layer is symmetric about
+    # the plane the glass tilts in (but for one sphere, when an odd number is left)
     height = lattice[:, 1:] @ glass[2, 1:3]
     lowest = world[np.lexsort((np.abs(lattice[:, 0]), height))[:particles]]
     return lowest + rng.uniform(-0.02, 0.02, lowest.shape) * PARTICLE_RADIUS

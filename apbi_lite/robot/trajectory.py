@@ -17,7 +17,7 @@ The convention (section 5.1 leaves it open; this is the one drawn in the scene):
   before it falls through the rim's plane, so the target's axis stands at policy
   (10.9, 42) mm. (The paper names the sensors' frame but not where the glasses stand in
   it. This project's earlier reading put the axis at (40, 40) mm, about under the
-  demonstrator's lip, so that the stream fell within 8 mm of the opening's near edge.)
+  demonstrator's lip, so that the stream fell only 8.4 mm inside the opening's edge.)
 - The hand grasps the glass from the side, approaching along world +y, and pours by
   turning the glass about an axis parallel to the approach **through the lip**, so that
   the lip stays at the policy point while the water runs, leading toward

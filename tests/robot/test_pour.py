@@ -308,9 +308,9 @@ def test_a_pour_50_mm_off_lands_outside_in_both_verdicts():
 def test_held_level_a_row_of_spheres_stays_and_turning_on_past_level_drains_it(pour):
     from apbi_lite.robot.physics import simulate_pour
 
-    level = plan_pour(POLICY, Layout(drain_tilt_deg=0.0, pour_time=1.0))
+    level = plan_pour(POLICY, Layout(drain_tilt_deg=0.0))  # held level for the same 2 s
     held, drained = simulate_pour(level), simulate_pour(pour)
-    assert held.in_source >= 10  # a row along the level glass's wall (21 of 150 on the 300-sample pour)
+    assert held.in_source >= 10  # a row along the level glass's wall (physics.py: 15 of 150 on the 300-sample pour)
     assert drained.in_source == 0 and drained.share >= 0.9
 
 
