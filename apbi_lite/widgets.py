@@ -209,11 +209,10 @@ class Explorer:
         changed = list(self.changed)
         named = [id(a) for a in changed]
         if self.background is None or named != [id(a) for a in self.moving]:
+            self.still()
             if named != self.last_named:  # new artists (an update that makes its own): a background would not pay
-                self.still()
                 self.last_named = named
                 return png(self.fig, fast=True)
-            self.still()
             for artist in changed:
                 artist.set_animated(True)
             self.moving = changed

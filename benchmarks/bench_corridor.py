@@ -26,11 +26,9 @@ def main() -> None:
     print(f"corridor, {BELIEFS} beliefs, {STAGES} Perseus stages (one run each; times in s)")
     print(f"{'solver':28} {'time':>7} {'alphas':>7} {'mean V':>8}")
     for k in (9, 20):
-        tic = time.perf_counter()
         solution = solve(model, beliefs, k, STAGES)
-        seconds = time.perf_counter() - tic
         vf = solution.value_function
-        print(f"{'continuous, K = ' + str(k):28} {seconds:7.1f} {len(vf):7d} {vf.values(beliefs).mean():8.3f}")
+        print(f"{'continuous, K = ' + str(k):28} {solution.seconds:7.1f} {len(vf):7d} {vf.values(beliefs).mean():8.3f}")
     for n in (200, 400, 800):
         pomdp, on_grid = grid_model(model, n), grid_beliefs(beliefs, grid(model, n))
         tic = time.perf_counter()
@@ -42,7 +40,9 @@ def main() -> None:
     vf = solve(model, beliefs, 20, 10).value_function
     s = np.linspace(-60, 60, 12001)
     closed = best_of(lambda: inner_table(beliefs, vf.alphas), repeat=3)
-    numeric = best_of(lambda: quadrature_inner(beliefs[:, None], vf.alphas[None, :], s), repeat=1)
-    gap = np.abs(inner_table(beliefs, vf.alphas) - quadrature_inner(beliefs[:, None], vf.alphas[None, :], s)).max()
+    tic = time.perf_counter()
+    quadrature = quadrature_inner(beliefs[:, None], vf.alphas[None, :], s)  # one run: it is the slow one
+    numeric = time.perf_counter() - tic
+    gap = np.abs(inner_table(beliefs, vf.alphas) - quadrature).max()
     print(f"<b, alpha> for {BELIEFS} beliefs x {len(vf)} alphas: closed form {1e3 * closed:.2f} ms, "
           f"trapezoid on {len(s)} points {1e3 * numeric:.0f} ms ({numeric / closed:.0f} x); largest gap {gap:.1e}")

@@ -158,7 +158,7 @@ class PourExplorer:
         layout = self.trajectory.layout
         link_world = link_poses(q, self._closure)
         glass = link_world[GLASS_LINK]
-        lip = (glass @ np.append(layout.lip_offset(), 1.0))[:3]
+        lip = layout.lip_of(glass)
         axis = glass[:3, 2]
         tilt = float(tilt_of(axis))
         if tilt < self._spill:

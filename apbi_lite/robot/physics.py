@@ -40,7 +40,7 @@ import numpy as np
 from apbi_lite.robot.collision import TABLE_THICKNESS
 from apbi_lite.robot.model import GLASS_HEIGHT, GLASS_LINK
 from apbi_lite.robot.trajectory import PourTrajectory
-from apbi_lite.robot.water import INNER_RADIUS
+from apbi_lite.robot.water import INNER_RADIUS, inside_opening
 
 TIMESTEP = 0.001  # s
 ITERATIONS = 100
@@ -188,10 +188,9 @@ def simulate_pour(trajectory: PourTrajectory, particles: int = PARTICLES, seed: 
         if np.all((speed < SETTLED_SPEED) | out):
             break
     positions = data.qpos.reshape(-1, 3)
-    radial = np.hypot(positions[:, 0] - layout.target[0], positions[:, 1] - layout.target[1])
-    inside = (radial < INNER_RADIUS) & (positions[:, 2] > layout.table_height) & \
+    inside = inside_opening(positions, layout.target) & (positions[:, 2] > layout.table_height) & \
              (positions[:, 2] < layout.rim_height + PARTICLE_RADIUS)
     local = (positions - glass[-1, :3, 3]) @ glass[-1, :3, :3]  # in the source glass's frame at the end
-    left = (np.hypot(local[:, 0], local[:, 1]) < INNER_RADIUS) & (np.abs(local[:, 2]) < GLASS_HEIGHT / 2)
+    left = inside_opening(local, (0.0, 0.0)) & (np.abs(local[:, 2]) < GLASS_HEIGHT / 2)
     return PhysicsPour(particles, int(inside.sum()), int(left.sum()), simulated, time.perf_counter() - started,
                        positions.copy())

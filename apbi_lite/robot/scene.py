@@ -24,6 +24,7 @@ import subprocess
 import sys
 import time
 from collections.abc import Iterator
+from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -265,9 +266,10 @@ def _set_camera(vis: meshcat.Visualizer, scene: meshcat.Visualizer, look_at: np.
     vis["/Background"].set_property("bottom_color", [0.78, 0.80, 0.84])
 
 
-def drawn_links() -> list[str]:
+@lru_cache(maxsize=1)
+def drawn_links() -> tuple[str, ...]:
     """The links the scene draws (those with a URDF <visual>), in the URDF's order."""
-    return list(dict.fromkeys(shape.link for shape in link_shapes()))
+    return tuple(dict.fromkeys(shape.link for shape in link_shapes()))
 
 
 def standing_pose(layout: Layout, where: tuple[float, float]) -> np.ndarray:
@@ -344,7 +346,7 @@ def pour_animation(trajectory: PourTrajectory) -> meshcat.animation.Animation:
     poses = trajectory.link_world
     glass = np.where(timed.held[:, None, None], poses[GLASS_LINK], standing_pose(layout, layout.source))
     missed = np.cumsum(np.where(water.inside, 0.0, water.poured))
-    any_missed = bool(np.any(~water.inside & (water.poured > 0)))
+    any_missed = bool(missed[-1] > 0)
     frames = key_samples(timed.times)
     following = np.r_[frames[1:], frames[-1]]
     running = np.array([water.flow[i:j + 1].max() > 0 for i, j in zip(frames, following)])

@@ -71,9 +71,14 @@ def tolerance_radius(trajectory: PourTrajectory, step_mm: float = 0.5, direction
 def picks_that_pour_in(trajectory: PourTrajectory, picks_mm: np.ndarray) -> dict:
     """How many of the picks (seeds, 3) in mm, each poured as the trajectory's pour moved
     to it, land at least ``LANDS_IN`` of their water inside: the count, the share and its
-    95% Wilson interval, and every pick's landed share."""
+    95% Wilson interval, every pick's landed share, and the pick farthest from the
+    trajectory's in x and y (``farthest``: its index, and ``farthest_mm``: how far)."""
     policy = np.array([trajectory.policy[a] for a in POLICY_AXES])
-    shares = shifted_shares(trajectory, np.asarray(picks_mm, dtype=float) - policy)
+    offsets = np.asarray(picks_mm, dtype=float) - policy
+    shares = shifted_shares(trajectory, offsets)
     inside = int(np.sum(shares >= LANDS_IN))
+    distance = np.hypot(offsets[:, 0], offsets[:, 1])
+    farthest = int(np.argmax(distance))
     return {"seeds": len(shares), "pour_in": inside, "share": inside / len(shares),
-            "interval": wilson_interval(inside, len(shares)), "landed_shares": shares}
+            "interval": wilson_interval(inside, len(shares)), "landed_shares": shares,
+            "farthest": farthest, "farthest_mm": float(distance[farthest])}

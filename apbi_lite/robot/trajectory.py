@@ -173,6 +173,10 @@ class Layout:
         """The lip in the glass frame: on the rim, on the side the glass pours toward."""
         return np.array([0.0, self.pour_toward * GLASS_RADIUS, GLASS_HEIGHT / 2])
 
+    def lip_of(self, glass: np.ndarray) -> np.ndarray:
+        """The lip's world position (..., 3) for glass poses ``glass`` (..., 4, 4)."""
+        return (glass @ np.append(self.lip_offset(), 1.0))[..., :3]
+
     @property
     def hold_tilt(self) -> float:
         return self.pour_toward * math.radians(self.hold_tilt_deg)
@@ -521,7 +525,7 @@ def _time_and_pour(policy: dict[str, float], layout: Layout, waypoints: Waypoint
         raise UnreachablePoseError("policy", f"{_name(policy)}: {exc}") from None
     link_world = link_poses(timed.q, timed.closures)
     glass = link_world[GLASS_LINK]
-    lips = (glass @ np.append(layout.lip_offset(), 1.0))[:, :3]
+    lips = layout.lip_of(glass)
     axes = glass[:, :3, 2]
     water = pour_water(timed.times, lips, axes, layout.fill, layout.target, layout.rim_height)
     return timed, link_world, water

@@ -195,7 +195,7 @@ def plot_policy_tree(task: Task, samples: Sequence[np.ndarray], picks: Picks, ax
                         fontsize=7, color=red if picked[slot] else "0.3", zorder=3,
                         bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.85))
         ax.annotate(f"{axis} (h = {levels - a})", (-0.02, y), ha="right", va="center", fontweight="bold")
-        parent = (xs[list(order).index(index[a])], y)
+        parent = (xs[picked][0], y)
     path = ", ".join(f"{axis} = {np.asarray(u, dtype=float)[k]:g}" for axis, u, k in zip(task.axes, samples, index))
     ax.set(xlim=(-0.12, 1.02), ylim=(-levels - 0.5, 0.4),
            title=f"Three-step policy tree (Fig. 3), {sizes[0]} samples per level; picked: {path} mm\n"
@@ -204,7 +204,7 @@ def plot_policy_tree(task: Task, samples: Sequence[np.ndarray], picks: Picks, ax
     return ax.figure
 
 
-def plot_trace_backups(ax, task: Task, trace: LiteralTrace) -> list:
+def plot_trace_backups(ax, trace: LiteralTrace) -> list:
     """Algorithm 4's alpha' of every call of PBViteration in a literal run's ``trace``, in
     Algorithm 1's order (observation outside, horizons inside), as bars of log10 alpha';
     the last horizon's, 0, is written, not drawn. On axes it drew before (the same task),
@@ -253,7 +253,7 @@ def update_policy_tree_figure(fig, task: Task, samples: Sequence[np.ndarray], re
     literal, _ = apbi_literal(task, [list(u) for u in samples], reading, trace=trace)
     picks = apbi(task, samples, reading)
     plot_policy_tree(task, samples, picks, ax=tree)
-    changed = plot_trace_backups(backups, task, trace)
+    changed = plot_trace_backups(backups, trace)
     same = np.allclose(literal, picks.policy)
     shown = ", ".join(f"{p:g}" for p in picks.policy)
     where = f"seed {seed}, " if seed is not None else ""

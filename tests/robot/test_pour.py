@@ -279,6 +279,7 @@ def test_the_tolerance_map_and_the_picks(pour):
     picks = np.array([[37.0, 42.0, 40.0], [37.0, 42.0, 40.0], [37.0, 92.0, 40.0]])
     result = picks_that_pour_in(pour, picks)
     assert result["pour_in"] == 2 and result["interval"][0] < 2 / 3 < result["interval"][1]
+    assert result["farthest"] == 2 and result["farthest_mm"] == pytest.approx(50.0)  # the pour is at (37, 42)
 
 
 def test_more_water_than_planned_spills_on_the_way(pour):
