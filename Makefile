@@ -1,11 +1,14 @@
 # One virtual environment (.venv) holds everything; every target creates it when absent.
-# torch is pinned first so that pytorch-kinematics' open "torch" requirement finds the
-# CPU build already installed and pulls nothing more.
+# It is made from the lock alone: requirements/py3.X.txt for the Python that makes it
+# (pip-tools, every file pinned and hashed; `make lock` refreshes them), so a fresh clone
+# gets the releases the committed notebooks and records were made with. The lock's torch
+# is the CPU build (requirements/pins.in), so nothing pulls a GPU build.
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
+PYVER  := $(shell $(PYTHON) -c 'import sys; print("%d.%d" % sys.version_info[:2])' 2>/dev/null)
+LOCK   := requirements/py$(PYVER).txt
 STAMP  := $(VENV)/.installed
-TORCH  := torch==2.13.0
 # The book's and the slides' scripts (MathJax, the widget renderer, require.js, reveal.js)
 # come from npm, pinned by book-assets/package-lock.json, so the built pages need no network.
 BOOK_JS := book-assets/node_modules/.package-lock.json
@@ -15,13 +18,16 @@ BOOK_JS := book-assets/node_modules/.package-lock.json
 LAB    := JUPYTER_CONFIG_PATH=$(CURDIR)/jupyter-config $(VENV)/bin/jupyter lab --ip=127.0.0.1 \
           $(if $(filter 0,$(shell id -u)),--allow-root)
 
-.PHONY: help venv lint test study book slides notebooks student lab lab-student bench clean
+.PHONY: help venv lock lint quick test pythons study book slides notebooks student lab lab-student bench clean
 
 help:
 	@echo "make book       build the static HTML book (build/book/), re-executing only changed notebooks"
 	@echo "make slides     write reveal.js slides of every notebook (build/slides/), speaker notes from the teacher's guide"
 	@echo "make lint       ruff (package, tests, benchmarks, notebooks) and mypy (package)"
-	@echo "make test       unit tests, notebooks under nbval, and the browser checks"
+	@echo "make quick      the edit loop: every test that needs no browser, notebook run or physics (under a minute)"
+	@echo "make test       unit tests, notebooks under nbval, and the browser checks, across the cores"
+	@echo "make pythons    the quick tier on Python 3.11, 3.12 and 3.13 (nox, each from its own lock)"
+	@echo "make lock       refresh requirements/py3.X.txt to the newest releases pyproject.toml allows"
 	@echo "make study      print the Table 2 study and write build/convergence.png"
 	@echo "make notebooks  re-execute the notebooks in place (refresh committed outputs)"
 	@echo "make student    write build/student/: the notebooks without their solutions"
@@ -32,13 +38,26 @@ help:
 
 venv: $(STAMP)
 
-$(STAMP): pyproject.toml
-	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet $(TORCH)
-	$(PY) -m pip install --quiet -e '.[notebooks,robot,dev]'
+# A changed lock makes the environment anew, so that nothing it no longer lists stays behind;
+# a changed pyproject.toml (entry points, tool settings) re-installs only the project.
+$(VENV)/.locked: $(wildcard $(LOCK))
+	@test -n "$(PYVER)" -a -f "$(LOCK)" || { echo "make: no lock for Python $(PYVER) ($(LOCK)):" \
+	  "the project runs on 3.11-3.13; set PYTHON=python3.11" >&2; exit 2; }
+	rm -rf $(VENV)
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --require-hashes --no-deps -r $(LOCK)
+	touch $@
+
+$(STAMP): $(VENV)/.locked pyproject.toml
+	$(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
 	$(PY) -m ipykernel install --sys-prefix --name python3 >/dev/null
 	touch $@
+
+# Refresh every Python's lock (nox, noxfile.py); the committed notebooks and the stored
+# records were made under the old one and must then be made again.
+lock: $(STAMP)
+	$(VENV)/bin/nox -s lock -- --upgrade
+	@echo "The locks changed: run 'make notebooks', re-record the stored runs (see CONTRIBUTING.md) and commit them with the locks."
 
 $(BOOK_JS): book-assets/package.json book-assets/package-lock.json
 	npm ci --prefix book-assets --no-audit --no-fund --loglevel=error
@@ -47,8 +66,15 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/mypy
 
+# pytest's options (the parallel workers, the ten slowest tests) are in pyproject.toml.
 test: $(STAMP) $(BOOK_JS)
-	$(PY) -m pytest tests notebooks --nbval-lax
+	$(PY) -m pytest tests notebooks
+
+quick: $(STAMP)
+	$(PY) -m pytest -m quick
+
+pythons: $(STAMP)
+	$(VENV)/bin/nox -s quick
 
 study: $(STAMP)
 	$(VENV)/bin/apbi-lite study --plot build/convergence.png
