@@ -310,15 +310,27 @@ def assemble(out: Path, fill: Callable[[Path], None]) -> None:
         raise
 
 
+def cache_folder(out: Path) -> Path:
+    """Where the book written to ``out`` keeps its executed notebooks: beside it."""
+    return out.parent / ".jupyter-cache"
+
+
+def book_runs(paths: list[Path], cache: Path) -> list[nbformat.NotebookNode]:
+    """The notebooks ``paths`` as the book runs them (BOOK_ENV, widget state kept): from the
+    cache folder ``cache`` where it holds them, the others executed and stored there. The
+    tests read nbval's outputs from these runs (tests/nbval_book.py)."""
+    notebooks = [nbformat.read(p, as_version=4) for p in paths]
+    return executed_notebooks(paths, notebooks, partial(execute, store_widget_state=True, env=BOOK_ENV),
+                              open_store(cache))
+
+
 def write_book(work: Path, paths: list[Path], js_modules: Path) -> None:
     """The book of the notebooks ``paths`` written into ``work``: scripts, executed pages
     (widget state kept), contents page, teacher's guide and the notebooks themselves."""
     copy_assets(work / "static", js_modules)
-    notebooks = [nbformat.read(p, as_version=4) for p in paths]
-    chapters = [Chapter.of(p, nb) for p, nb in zip(paths, notebooks)]
-    notebooks = executed_notebooks(paths, notebooks, partial(execute, store_widget_state=True, env=BOOK_ENV),
-                                   open_store(work.parent / ".jupyter-cache"))
-    notebooks = [prune_widget_state(static_explorer_outputs(nb, BOOK_EXPLORER)) for nb in notebooks]
+    chapters = [Chapter.of(p, nbformat.read(p, as_version=4)) for p in paths]
+    notebooks = [prune_widget_state(static_explorer_outputs(nb, BOOK_EXPLORER))
+                 for nb in book_runs(paths, cache_folder(work))]
     export = exporter()
     for i, (chapter, nb) in enumerate(zip(chapters, notebooks)):
         nav = {"prev": chapters[i - 1] if i > 0 else None,

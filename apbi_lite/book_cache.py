@@ -3,17 +3,20 @@
 The store is jupyter-cache's (Jupyter Book's): it matches a notebook by a hash of its code
 cells (sources and metadata) and kernelspec, and keeps the executed notebook, outputs and
 metadata (widget state included). Markdown is not part of that hash: editing prose
-re-renders a page without re-executing it. Every notebook imports the package, so each hash
-of the package's source has its own store, ``<root>/<source key>/``; opening it removes
-the others, which can no longer match.
+re-renders a page without re-executing it. Every notebook imports the package and runs on
+the installed releases, so each hash of the package's source and of the environment (the
+Python, every installed distribution's version) has its own store, ``<root>/<key>/``;
+opening it removes the others, which can no longer match.
 """
 
 from __future__ import annotations
 
 import hashlib
+import importlib.metadata
 import multiprocessing
 import os
 import shutil
+import sys
 import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
@@ -47,13 +50,27 @@ def source_key(package: Path) -> str:
     return digest.hexdigest()[:16]
 
 
+def environment_key() -> str:
+    """A hash of the Python version and every installed distribution's name and version (a
+    new lock's releases execute the notebooks again)."""
+    found = sorted(f"{d.metadata['Name']}=={d.version}".lower() for d in importlib.metadata.distributions())
+    return hashlib.sha256("\n".join([sys.version, *found]).encode()).hexdigest()[:16]
+
+
+def store_key() -> str:
+    """The key of the store the notebooks' runs are kept in: the package's source and the environment."""
+    return hashlib.sha256(f"{source_key(PACKAGE)}:{environment_key()}".encode()).hexdigest()[:16]
+
+
 def open_store(root: Path) -> JupyterCacheBase:
-    """The store for the package's current source, ``root/<source key>``; other keys' stores are removed.
+    """The store for the package's current source in this environment, ``root/<key>``;
+    other keys' stores are removed.
 
     A folder per key, rather than the key mixed into jupyter-cache's notebook hash, keeps to
-    jupyter-cache's API and lets no stale notebook outlive a change to the package.
+    jupyter-cache's API and lets no stale notebook outlive a change to the package or to the
+    releases it runs on.
     """
-    key = source_key(PACKAGE)
+    key = store_key()
     for stale in root.iterdir() if root.is_dir() else ():
         if stale.name == key:
             continue

@@ -30,13 +30,9 @@ from tests.conftest import free_port, open_offline, wait_for_server
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def pages(built_book):
-    return sorted(built_book.glob("*.html"))
-
-
 def open_page(browser, path: Path):
-    """A page of the book opened offline (tests/conftest.py), once its widget renderer,
-    which starts after the load, has run; the page and what went wrong."""
+    """A page opened offline (tests/conftest.py), once its widget renderer, which starts
+    after the load, has run; the page and what went wrong."""
     return open_offline(browser, path, settle_ms=1000)
 
 
@@ -48,41 +44,34 @@ def test_the_book_has_a_contents_page_listing_every_notebook(built_book):
         assert chapter.summary and html.escape(chapter.summary) in index, f"{path.name} has no one-line summary"
 
 
-def test_every_page_loads_offline_with_no_errors(built_book, browser):
-    for path in pages(built_book):
-        page, problems = open_page(browser, path)
-        assert problems == [], f"{path.name}: {problems}"
-        page.context.close()
+def test_every_page_loads_offline_with_no_errors(book_pages):
+    assert len(book_pages) == len(book.notebook_paths(ROOT / "notebooks")) + 2  # the contents and the guide
+    for name, opened in book_pages.items():
+        assert opened.problems == (), f"{name}: {opened.problems}"
 
 
-def test_every_notebook_page_shows_its_figures_math_and_widgets(built_book, browser):
-    for path in pages(built_book):
-        if path.name in ("index.html", book.GUIDE_HREF):
+def test_every_notebook_page_shows_its_figures_math_and_widgets(built_book, book_pages):
+    for name, opened in book_pages.items():
+        if name in ("index.html", book.GUIDE_HREF):
             continue
-        page, _ = open_page(browser, path)
-        images = page.eval_on_selector_all("img", "els => els.map(e => e.complete && e.naturalWidth > 0)")
-        assert images and all(images), f"{path.name}: figures not shown ({images})"
-        html = path.read_text()
-        if "application/vnd.jupyter.widget-state+json" in html:
-            assert page.locator(".jupyter-widgets").count() > 0, f"{path.name}: widgets not rendered"
-        prose = page.eval_on_selector_all(".jp-MarkdownOutput", "els => els.map(e => e.innerText).join(' ')")
-        assert "$" not in prose, f"{path.name}: math left as raw TeX"
-        if "$" in html:
-            assert page.locator("mjx-container svg").count() > 0, f"{path.name}: no typeset math"
-        page.context.close()
+        assert opened.images and all(opened.images), f"{name}: figures not shown ({opened.images})"
+        text = (built_book / name).read_text()
+        if "application/vnd.jupyter.widget-state+json" in text:
+            assert opened.widgets > 0, f"{name}: widgets not rendered"
+        assert "$" not in opened.prose, f"{name}: math left as raw TeX"
+        if "$" in text:
+            assert opened.typeset > 0, f"{name}: no typeset math"
 
 
-def test_every_link_in_the_book_resolves(built_book, browser):
-    for path in pages(built_book):
-        page, _ = open_page(browser, path)
-        hrefs = page.eval_on_selector_all("a[href]", "els => els.map(e => e.href)")
-        for href in hrefs:
+def test_every_link_in_the_book_resolves(book_pages):
+    for name, opened in book_pages.items():
+        for href in opened.hrefs:
             url = urlparse(href)
             if url.scheme == "file":
-                assert Path(unquote(url.path)).exists(), f"{path.name}: broken link {href}"
-        page.context.close()
+                assert Path(unquote(url.path)).exists(), f"{name}: broken link {href}"
 
 
+@pytest.mark.notebook
 def test_a_failing_notebook_fails_the_build_and_leaves_no_book(tmp_path):
     folder = tmp_path / "nb"
     folder.mkdir()

@@ -17,6 +17,7 @@ from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
 
 from apbi_lite import book, book_cache
 
+pytestmark = pytest.mark.notebook
 WIDGET_STATE = "application/vnd.jupyter.widget-state+json"
 
 
@@ -116,7 +117,25 @@ def test_changing_the_package_source_re_executes_every_notebook(tmp_path, js_mod
     book.build_book(folder, out, js_modules)
     assert sorted(runs(tmp_path)) == ["01_one", "02_two"]
     stores = [p.name for p in (tmp_path / "build" / ".jupyter-cache").iterdir()]
-    assert stores == [book_cache.source_key(package)], "the previous source's store should be removed"
+    assert stores == [book_cache.store_key()], "the previous source's store should be removed"
+
+
+def test_other_releases_re_execute_every_notebook(tmp_path, js_modules, monkeypatch):
+    folder, out = tmp_path / "nb", tmp_path / "build" / "book"
+    write(folder, "01_one")
+    book.build_book(folder, out, js_modules)
+    runs(tmp_path)
+    monkeypatch.setattr(book_cache, "environment_key", lambda: "another-lock")
+    book.build_book(folder, out, js_modules)
+    assert runs(tmp_path) == ["01_one"]
+
+
+def test_the_environment_key_follows_the_installed_releases(monkeypatch):
+    key = book_cache.environment_key()
+    assert key == book_cache.environment_key()
+    real = book_cache.importlib.metadata.distributions
+    monkeypatch.setattr(book_cache.importlib.metadata, "distributions", lambda: list(real())[1:])
+    assert book_cache.environment_key() != key
 
 
 def test_the_source_key_covers_every_file_but_compiled_ones(tmp_path, package):

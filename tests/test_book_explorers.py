@@ -103,17 +103,13 @@ def test_an_explorer_that_needs_a_kernel_shows_its_controls_disabled_and_says_so
         page.context.close()
 
 
-def test_no_page_shows_a_widget_error_and_explorer_labels_use_the_pages_font(built_book, browser):
-    for path in sorted(built_book.glob("[0-9][0-9]_*.html")):
-        page, _ = open_page(browser, path)
-        assert "Error displaying widget" not in page.inner_text("body"), path.name
-        if page.locator(".apbi-explorer").count():
-            font = page.evaluate("""() => {
-                const style = e => getComputedStyle(e).fontFamily;
-                return [style(document.querySelector('.apbi-explorer label')),
-                        style(document.querySelector('.jp-RenderedMarkdown p'))]; }""")
-            assert font[0] == font[1], f"{path.name}: labels in {font[0]}, prose in {font[1]}"
-        page.context.close()
+def test_no_page_shows_a_widget_error_and_explorer_labels_use_the_pages_font(book_pages):
+    for name, opened in book_pages.items():
+        if not name[:2].isdigit():
+            continue
+        assert "Error displaying widget" not in opened.text, name
+        if opened.explorer:
+            assert opened.fonts and opened.fonts[0] == opened.fonts[1], f"{name}: labels and prose in {opened.fonts}"
 
 
 @pytest.mark.parametrize("name", sorted(GRID_PAGES))

@@ -1,9 +1,14 @@
 """The notebooks in a live kernel, as a student opens them: a JupyterLab server on
-127.0.0.1 (a random free port, a token, no browser of its own), each notebook opened in
-Debian's chromium, every cell run, no error output, every widget drawn as a control, and
-one control of every explorer moved until its figure changes. Every process the test
-starts (the server, its kernels and what they start, such as notebook 07's meshcat
-server) is stopped at the end, even when a check fails.
+127.0.0.1 (a random free port, a token, no browser of its own), the student's copy of each
+notebook (``make student``: the solutions removed) opened in Debian's chromium, every cell
+run, no error output, every widget drawn as a control, one control of every explorer moved
+until its figure changes, and every exercise's check saying it is not done yet. Every
+process the test starts (the server, its kernels and what they start, such as notebook
+07's meshcat server) is stopped at the end, even when a check fails.
+
+The student's copy is every cell of the notebook but the solutions, which hold no explorer
+(tests/test_student.py); the solutions run in the book's run of the full notebook, which
+nbval checks (tests/nbval_book.py). So each notebook executes once here and once there.
 
 The ``browser`` fixture (tests/conftest.py) needs chromium: without it this test skips
 outside CI, saying so, and fails in CI. The notebooks run from a copy, so JupyterLab's
@@ -15,7 +20,6 @@ from __future__ import annotations
 import json
 import os
 import secrets
-import shutil
 import signal
 import subprocess
 import sys
@@ -29,9 +33,11 @@ import psutil
 import pytest
 from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
-from apbi_lite.book import notebook_paths
+from apbi_lite.book import notebook_paths, strip_solutions
 from apbi_lite.widgets import METADATA_KEY
 from tests.conftest import free_port
+
+pytestmark = pytest.mark.notebook
 
 ROOT = Path(__file__).resolve().parents[1]
 PATHS = notebook_paths(ROOT / "notebooks")
@@ -129,12 +135,12 @@ class Lab:
 
 @pytest.fixture(scope="module")
 def lab(tmp_path_factory, browser):
-    """A JupyterLab server on a copy of the notebooks, stopped (with all it started) at the end."""
+    """A JupyterLab server on the student's copies of the notebooks, stopped (with all it started) at the end."""
     home = tmp_path_factory.mktemp("lab")
     folder = home / "notebooks"
     folder.mkdir()
     for path in PATHS:
-        shutil.copy(path, folder / path.name)
+        nbformat.write(strip_solutions(nbformat.read(path, as_version=4)), folder / path.name)
     settings = home / "settings"
     for name, value in SETTINGS.items():
         target = settings / name
@@ -175,23 +181,49 @@ def lab(tmp_path_factory, browser):
 LOCAL = "http://127.0.0.1:"
 
 
-def open_notebook(browser, lab: Lab, name: str):
-    """Open ``name`` in JupyterLab in a new browser context; requests off this machine are
-    refused and recorded in the returned list, with script errors."""
-    context = browser.new_context(viewport={"width": 1400, "height": 1000})
-    problems: list[str] = []
-    context.route(lambda url: not url.startswith(LOCAL),
-                  lambda route: (problems.append(f"network: {route.request.url}"), route.abort()))
-    page = context.new_page()
-    page.on("pageerror", lambda e: problems.append(f"script error: {e}"))
-    page.goto(f"{lab.url}/lab/tree/{name}?reset&token={lab.token}")
-    page.wait_for_function("() => window.jupyterapp && jupyterapp.shell.currentWidget"
-                           " && jupyterapp.shell.currentWidget.sessionContext"
-                           " && jupyterapp.shell.currentWidget.sessionContext.session"
-                           " && jupyterapp.shell.currentWidget.sessionContext.session.kernel", timeout=60_000)
-    page.wait_for_function("() => jupyterapp.shell.currentWidget.sessionContext.session.kernel.status === 'idle'",
-                           timeout=60_000)
-    return page, problems
+class LabPage:
+    """One browser tab on the lab, JupyterLab loaded once for every notebook the tests open
+    in it (loading the app anew took a few seconds a notebook); requests off this machine
+    are refused and recorded in ``problems``, with script errors."""
+
+    def __init__(self, browser, lab: Lab):
+        self.context = browser.new_context(viewport={"width": 1400, "height": 1000})
+        self.problems: list[str] = []
+        self.context.route(lambda url: not url.startswith(LOCAL),
+                           lambda route: (self.problems.append(f"network: {route.request.url}"), route.abort()))
+        self.page = self.context.new_page()
+        self.page.on("pageerror", lambda e: self.problems.append(f"script error: {e}"))
+        self.page.goto(f"{lab.url}/lab?reset&token={lab.token}")
+        self.page.wait_for_function("() => window.jupyterapp && jupyterapp.started", timeout=60_000)
+
+    def open(self, name: str):
+        """Open ``name`` (the only notebook open), once its kernel is idle; the page, and
+        the list of what goes wrong from now on."""
+        self.problems.clear()
+        self.close_notebooks()
+        self.page.evaluate("(name) => jupyterapp.commands.execute('docmanager:open', {path: name})", name)
+        self.page.wait_for_function("""(name) => {
+          const w = jupyterapp.shell.currentWidget;
+          return w && w.context && w.context.path === name && w.sessionContext && w.sessionContext.session
+                 && w.sessionContext.session.kernel && w.sessionContext.session.kernel.status === 'idle';
+        }""", arg=name, timeout=60_000)
+        return self.page, self.problems
+
+    def close_notebooks(self) -> None:
+        """Close every open notebook, its changes dropped (closing one with unsaved outputs would ask)."""
+        self.page.evaluate("""() => { for (const w of Array.from(jupyterapp.shell.widgets('main'))) {
+          if (w.context) { w.context.model.dirty = false; w.close(); } } }""")
+        self.page.wait_for_function("() => !Array.from(jupyterapp.shell.widgets('main')).some(w => w.context)")
+
+    def close(self) -> None:
+        self.context.close()
+
+
+@pytest.fixture(scope="module")
+def lab_page(lab, browser):
+    page = LabPage(browser, lab)
+    yield page
+    page.close()
 
 
 #: The notebook's cells as JupyterLab's model holds them: execution count, errors, widget views.
@@ -199,8 +231,9 @@ CELLS_JS = """() => {
   const nb = jupyterapp.shell.currentWidget.content;
   return Array.from(nb.model.cells).map((cell, i) => {
     const outputs = cell.type === 'code' ? cell.toJSON().outputs : [];
+    const text = o => [].concat(o.text || (o.data && o.data['text/plain']) || '').join('');
     return {i, type: cell.type, count: cell.type === 'code' ? cell.executionCount : null,
-            source: cell.sharedModel.getSource().slice(0, 80),
+            source: cell.sharedModel.getSource().slice(0, 80), text: outputs.map(text).join(''),
             errors: outputs.filter(o => o.output_type === 'error').map(o => o.ename + ': ' + o.evalue),
             views: outputs.filter(o => o.data && o.data['""" + WIDGET_VIEW + """']).length};
   });
@@ -243,12 +276,22 @@ def run_all(page) -> list[dict]:
     return run_cells(page, 0, page.evaluate("() => jupyterapp.shell.currentWidget.content.model.cells.length"))
 
 
+def student_cells(path: Path) -> list[nbformat.NotebookNode]:
+    """The committed notebook's cells, outputs kept, that its student's copy keeps (in its order)."""
+    kept = {c.id for c in strip_solutions(nbformat.read(path, as_version=4)).cells}
+    return [c for c in nbformat.read(path, as_version=4).cells if c.id in kept]
+
+
 def explorer_cells(path: Path) -> list[int]:
-    """The cells of the committed notebook whose outputs are an explorer's (marked in the
-    output's metadata, see apbi_lite.widgets)."""
-    nb = nbformat.read(path, as_version=4)
-    return [i for i, c in enumerate(nb.cells) if c.cell_type == "code"
+    """The cells of the student's copy whose outputs in the committed notebook are an
+    explorer's (marked in the output's metadata, see apbi_lite.widgets)."""
+    return [i for i, c in enumerate(student_cells(path)) if c.cell_type == "code"
             and any(METADATA_KEY in o.get("metadata", {}) for o in c.outputs)]
+
+
+def check_cells(path: Path) -> list[int]:
+    """The cells of the student's copy that run an exercise's check (apbi_lite.exercises)."""
+    return [i for i, c in enumerate(student_cells(path)) if c.cell_type == "code" and "exercises.check" in c.source]
 
 
 #: For each cell index given: its output area's widget views drawn as controls (a top-level
@@ -353,13 +396,14 @@ def moves_of(page, w: dict) -> list:
 
 
 @pytest.mark.parametrize("path", PATHS, ids=[p.stem for p in PATHS])
-def test_notebook_runs_in_jupyterlab_and_its_explorers_redraw(lab, browser, path):
+def test_the_students_copy_runs_in_jupyterlab_its_explorers_redraw_and_its_checks_say_not_done(lab, lab_page, path):
     """As a student does: run the cells down to each explorer, move its controls, run on
-    (notebook 07 closes its explorer in a later cell)."""
+    (notebook 07 closes its explorer in a later cell); every exercise's check, run on its
+    stub, says so."""
     explorers = explorer_cells(path)
     if path.name[:2] in EXPLORERS:
         assert explorers, f"{path.name}: the committed notebook shows no explorer"
-    page, problems = open_notebook(browser, lab, path.name)
+    page, problems = lab_page.open(path.name)
     try:
         clear_all(page)
         total = page.evaluate("() => jupyterapp.shell.currentWidget.content.model.cells.length")
@@ -393,12 +437,14 @@ def test_notebook_runs_in_jupyterlab_and_its_explorers_redraw(lab, browser, path
         after = page.evaluate(CELLS_JS)
         errors = [f"cell {c['i'] + 1}: {e}" for c in after for e in c["errors"]]
         assert errors == [], f"{path.name}: after moving the controls: {errors}"
+        for i in check_cells(path):
+            assert "not done yet" in after[i]["text"], f"{path.name}, cell {i + 1}: {after[i]['text']!r}"
         assert problems == [], f"{path.name}: {problems}"
         print(f"\n{path.name}: ran in {ran:.1f} s; {drawn} widget views drawn; "
               f"{len(timings)} controls moved, redraws {', '.join(f'{t:.2f}' for t in timings) or 'none'} s",
               file=sys.stderr)
     finally:
-        page.context.close()
+        lab_page.close_notebooks()
         lab.shut_down_kernels()
     alive = lab.record()
     deadline = time.monotonic() + 20
@@ -418,7 +464,7 @@ def test_make_lab_binds_this_machine_only_and_allows_root_only_as_root():
     assert all(("--allow-root" in line) == (os.geteuid() == 0) for line in labs)
 
 
-def test_the_checks_see_a_failing_cell_and_a_figure_that_does_not_redraw(lab, browser, monkeypatch):
+def test_the_checks_see_a_failing_cell_and_a_figure_that_does_not_redraw(lab, lab_page, monkeypatch):
     """The test's own machinery on a notebook made to fail: one explorer redraws, one keeps
     its figure whatever the slider says, and the last cell raises."""
     monkeypatch.setattr(sys.modules[__name__], "REDRAW_TIMEOUT_S", 5)
@@ -441,7 +487,7 @@ def explorer(follows):
              nbformat.v4.new_code_cell("explorer(False)"), nbformat.v4.new_code_cell("1 / 0")]
     kernel = {"kernelspec": {"name": "python3", "display_name": "Python 3", "language": "python"}}
     nbformat.write(nbformat.v4.new_notebook(cells=cells, metadata=kernel), lab.folder / "zz_made_to_fail.ipynb")
-    page, _ = open_notebook(browser, lab, "zz_made_to_fail.ipynb")
+    page, _ = lab_page.open("zz_made_to_fail.ipynb")
     try:
         ran = run_all(page)
         assert [e for c in ran for e in c["errors"]] == ["ZeroDivisionError: division by zero"]
@@ -451,5 +497,5 @@ def explorer(follows):
         with pytest.raises(PlaywrightTimeout):
             redraws(page, 2, partial(move_slider, page, 2, 0))
     finally:
-        page.context.close()
+        lab_page.close_notebooks()
         lab.shut_down_kernels()

@@ -1,6 +1,9 @@
-"""The teacher's copy for students (``make student``): solutions removed, still runs, and
-every exercise check then says the exercise is not done yet."""
+"""The teacher's copy for students (``make student``): solutions removed, the exercise stubs
+and their checks kept. That the copy still runs top to bottom, with every check then saying
+the exercise is not done yet, is tested where a student runs it: in JupyterLab
+(tests/test_lab.py), which is why no solution may hold an explorer."""
 
+import copy
 from pathlib import Path
 
 import nbformat
@@ -8,26 +11,36 @@ import pytest
 
 from apbi_lite import book
 from apbi_lite.exercises import Feedback, run_check
+from apbi_lite.widgets import WIDGET_VIEW
 
 ROOT = Path(__file__).resolve().parents[1]
-WITH_EXERCISES = [p for p in sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
+PATHS = book.notebook_paths(ROOT / "notebooks")
+WITH_EXERCISES = [p for p in PATHS
                   if any("solution" in c.metadata.get("tags", []) for c in nbformat.read(p, as_version=4).cells)]
 
 
-def _text(cell) -> str:
-    return "".join(o.get("text", "") + "".join(o.get("data", {}).get("text/plain", "")) for o in cell.outputs)
+def _is_solution(cell) -> bool:
+    return "solution" in cell.metadata.get("tags", [])
 
 
 @pytest.mark.parametrize("path", WITH_EXERCISES, ids=lambda p: p.name)
-def test_student_copy_runs_and_reports_exercises_not_done(path, tmp_path):
-    student = book.strip_solutions(nbformat.read(path, as_version=4))
-    assert not any("solution" in c.metadata.get("tags", []) for c in student.cells)
+def test_the_student_copy_keeps_every_cell_but_the_solutions_and_no_output(path):
+    full = nbformat.read(path, as_version=4)
+    student = book.strip_solutions(copy.deepcopy(full))
+    assert [c.id for c in student.cells] == [c.id for c in full.cells if not _is_solution(c)]
     assert any("exercise" in c.metadata.get("tags", []) for c in student.cells), "exercise stubs must stay"
-    book.execute(student, path.parent)
-    checks = [c for c in student.cells if c.cell_type == "code" and "exercises.check" in c.source]
-    assert checks, "no check cell"
-    for cell in checks:
-        assert "not done yet" in _text(cell), cell.source
+    assert any(c.cell_type == "code" and "exercises.check" in c.source for c in student.cells), "no check cell"
+    assert all(c.outputs == [] and c.execution_count is None for c in student.cells if c.cell_type == "code")
+    assert "widgets" not in student.metadata
+
+
+@pytest.mark.parametrize("path", PATHS, ids=lambda p: p.name)
+def test_no_solution_shows_a_widget(path):
+    """The live-kernel test runs the student's copies: a widget in a solution would go unmoved."""
+    for cell in nbformat.read(path, as_version=4).cells:
+        if _is_solution(cell):
+            assert not any(WIDGET_VIEW in o.get("data", {}) for o in cell.outputs), cell.source[:80]
+            assert "Explorer" not in cell.source and "explorer(" not in cell.source, cell.source[:80]
 
 
 def test_the_full_notebooks_have_exercises():

@@ -58,6 +58,12 @@ def whole(explorer) -> np.ndarray:
     return pixels(widgets.png(explorer.fig))
 
 
+def same_picture(a: np.ndarray, b: np.ndarray) -> bool:
+    """Two pictures of one size whose every channel value is within 1 of the other's (as
+    ``pytest.approx(abs=1)``, which compares a million pixels one by one in Python)."""
+    return a.shape == b.shape and int(np.abs(a.astype(np.int16) - b).max()) <= 1
+
+
 def differ(a: np.ndarray, b: np.ndarray) -> float:
     """The share of pixels that differ between two pictures of one size."""
     assert a.shape == b.shape
@@ -76,7 +82,7 @@ def test_a_redraw_updates_the_same_figure_and_equals_it_drawn_whole(notebook):
     shown = pixels(explorer.image.value)
     assert shown.shape == pixels(explorer.first).shape
     assert differ(shown, pixels(explorer.first)) > 0.002, "the figure did not change"
-    assert whole(explorer) == pytest.approx(shown, abs=1)  # blitted or whole: the same picture
+    assert same_picture(whole(explorer), shown)  # blitted or whole: the same picture
     plt.close(fig)
 
 
@@ -93,7 +99,7 @@ def test_a_second_redraw_draws_only_the_changed_artists(notebook, monkeypatch):
     assert draws == []  # nothing drawn whole: only the changed artists, over the background
     shown = pixels(explorer.image.value)
     monkeypatch.undo()
-    assert whole(explorer) == pytest.approx(shown, abs=1)
+    assert same_picture(whole(explorer), shown)
     plt.close(explorer.fig)
 
 
@@ -289,3 +295,12 @@ def test_the_book_keeps_an_explorers_html_and_drops_the_state_nothing_shows():
     nb.cells[0].outputs.pop()
     book.prune_widget_state(nb)
     assert "widgets" not in nb.metadata
+
+
+def test_same_picture_allows_one_level_per_channel_and_no_more():
+    a = np.zeros((4, 4, 3), dtype=np.uint8)
+    b = a.copy()
+    b[1, 2, 0] = 1
+    assert same_picture(a, b) and same_picture(b, a)
+    b[1, 2, 0] = 2
+    assert not same_picture(a, b) and not same_picture(a, a[:3])
