@@ -258,7 +258,7 @@ LESSONS: dict[str, Lesson] = {
             "Compression keeps the solver tractable at a cost in value: how would you choose K for a new problem?",
             "APBI never updates a belief: for which tasks does that lose nothing, and for which would it matter?",
             "At the defaults the discrete solver on 400 points matches the continuous policy's returns but "
-            "values the beliefs higher (2.650 against 1.902): why not always discretise, and what would you "
+            "values the beliefs higher (2.559 against 1.260): why not always discretise, and what would you "
             "check first to find the gap?",
         ),
     ),

@@ -14,7 +14,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "apbi_lite"
 
 #: Each module's layer; a module may import only from its own layer or lower ones.
 CORE = {"errors", "files", "paper", "task", "readings", "gaussian", "sampling", "algorithm", "literal", "exact",
-        "results", "widgets"}
+        "results", "ties", "widgets"}
 TOPICS = {"primer", "walkthrough", "convergence", "adaptive", "robot", "corridor"}
 LAYERS = [CORE, TOPICS, {"solver"},
           {"exercises", "cli", "book", "book_cache", "guide", "slides", "saving", "__init__", "__main__"}]

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import gaussian
+from ..ties import first_best
 from .mixtures import Mixture, compress, concatenate, inner, inner_table, product
 from .model import Corridor
 
@@ -42,7 +43,7 @@ class AlphaSet:
 
     def best(self, b: Mixture) -> int:
         """The index of the alpha-function best at one belief (its action is the policy's)."""
-        return int(np.argmax(inner(b[None], self.alphas)))
+        return int(first_best(inner(b[None], self.alphas)))
 
 
 #: Components of b_a(s') p(o | s') lighter than this share of the heaviest of the same
@@ -99,10 +100,10 @@ def project(model: Corridor, alphas: Mixture) -> Projections:
 def point_backup(model: Corridor, projections: Projections, b: Mixture, components: int) -> tuple[Mixture, int]:
     """The backed-up alpha-function at belief ``b`` (compressed to ``components``) and its action."""
     values = projections.values(model, b)  # (A, J, O)
-    best = values.argmax(axis=1)  # (A, O)
+    best = first_best(values, axis=1)  # (A, O)
     rewards = np.array([float(inner(b, r)) for r in model.rewards])
     q = rewards + model.gamma * np.take_along_axis(values, best[:, None, :], axis=1)[:, 0, :].sum(axis=1)
-    a = int(np.argmax(q))
+    a = int(first_best(q))
     m = projections.mixtures
     parts = [model.rewards[a]]
     for o in range(len(model.observations)):

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import gaussian
+from ..ties import first_best
 
 #: Goldberger-Roweis iterations at most; it stops earlier once no component changes cluster.
 COMPRESS_ITERATIONS = 30
@@ -112,9 +113,15 @@ def inner_table(beliefs: Mixture, alphas: Mixture) -> np.ndarray:
 
 
 def quadrature_inner(f: Mixture, g: Mixture, grid: np.ndarray) -> np.ndarray:
-    """<f, g> by the trapezoid rule on ``grid``: the closed form's independent check."""
-    y = density(f, grid) * density(g, grid)
-    return np.sum(0.5 * (y[..., 1:] + y[..., :-1]) * np.diff(grid), axis=-1)
+    """<f, g> by the trapezoid rule on ``grid``: the closed form's independent check,
+    broadcasting the leading axes. Each side's density is taken on the grid once and the
+    pairs are dot products with the rule's weights (half the spacing on either side of
+    a point), not products of whole curves."""
+    grid = np.asarray(grid, dtype=float)
+    spacing = np.diff(grid)
+    weights = np.concatenate([spacing[:1], spacing[1:] + spacing[:-1], spacing[-1:]]) / 2
+    weighted = density(f, grid) * weights
+    return np.matmul(weighted[..., None, :], density(g, grid)[..., :, None])[..., 0, 0]
 
 
 def product(f: Mixture, g: Mixture) -> Mixture:
@@ -146,10 +153,10 @@ def _spread(f: Mixture, strength: np.ndarray, k: int) -> np.ndarray:
     |weight| times KL divergence to the nearest chosen one is largest (a deterministic
     k-means++ seeding: seeded with the k heaviest alone, the clusters crowd where the
     weights are large and leave whole regions of f to one broad cluster)."""
-    chosen = [int(np.argmax(strength))]
+    chosen = [int(first_best(strength))]
     nearest = gaussian_kl(f.means, f.variances, f.means[chosen[0]], f.variances[chosen[0]])
     for _ in range(k - 1):
-        i = int(np.argmax(strength * nearest))
+        i = int(first_best(strength * nearest))
         chosen.append(i)
         nearest = np.minimum(nearest, gaussian_kl(f.means, f.variances, f.means[i], f.variances[i]))
     return np.array(chosen)
@@ -171,7 +178,7 @@ def compress(f: Mixture, k: int, iterations: int = COMPRESS_ITERATIONS) -> Mixtu
     mean, var = f.means[centre], f.variances[centre]
     labels = np.full(f.components, -1)
     for _ in range(iterations):
-        new = np.argmin(gaussian_kl(f.means[:, None], f.variances[:, None], mean[None], var[None]), axis=1)
+        new = first_best(-gaussian_kl(f.means[:, None], f.variances[:, None], mean[None], var[None]), axis=1)
         if np.array_equal(new, labels):
             break
         labels = new

@@ -1,5 +1,5 @@
 """Recorded runs of the corridor at the command line's default settings, too slow for
-notebook 08's budget (about 45 s of CPU each), so that the notebook can print them.
+notebook 08's budget (about 20 s each), so that the notebook can print them.
 
 :data:`DEFAULT_RUN` is what ``apbi-lite corridor --json`` printed at its defaults
 (:class:`~apbi_lite.corridor.compare.Settings`); ``tests/corridor/test_compare.py`` solves
@@ -28,55 +28,55 @@ DEFAULT_RUN: dict[str, Any] = {
     "grid_points": 400,
     "runs": 100,
     "steps": 30,
-    "value_start": 1.3035555623282868,
-    "discrete_value_start": 2.0056522317853664,
-    "value_mean": 1.9017434617273208,
-    "value_ci": [1.8443178930778976, 1.959169030376744],
-    "discrete_value_mean": 2.650354634932478,
-    "discrete_value_ci": [2.573057578683781, 2.727651691181175],
-    "value_correlation": 0.9826597019489124,
-    "return_mean": 1.5646010084697588,
-    "return_ci": [1.411599794474085, 1.7176022224654326],
-    "discrete_return_mean": 1.5688685290880178,
-    "discrete_return_ci": [1.4140078660932422, 1.7237291920827933],
+    "value_start": 0.8652712330956194,
+    "discrete_value_start": 1.9121325161504905,
+    "value_mean": 1.25994379762934,
+    "value_ci": [1.2250056351961034, 1.2948819600625765],
+    "discrete_value_mean": 2.559250119558948,
+    "discrete_value_ci": [2.482445091841942, 2.6360551472759544],
+    "value_correlation": 0.9888316703790521,
+    "return_mean": 1.6231646864266462,
+    "return_ci": [1.4722162066425615, 1.774113166210731],
+    "discrete_return_mean": 1.5483911208797556,
+    "discrete_return_ci": [1.3923207254831795, 1.7044615162763317],
     "random_return_mean": -1.6632583419967113,
     "random_return_ci": [-2.0377546407655207, -1.2887620432279019],
-    "alphas": 80,
-    "discrete_alphas": 53,
-    "inner_product_max_error": 5.893046573596338e-14,
-    "solve_s": 84.61023156700048,
-    "discrete_solve_s": 20.183760742999766,
-    "wall_s": 133.0494794209999,
+    "alphas": 79,
+    "discrete_alphas": 44,
+    "inner_product_max_error": 3.3003643931457156e-14,
+    "solve_s": 14.906686099000126,
+    "discrete_solve_s": 1.181163756999922,
+    "wall_s": 23.13473463599985,
 }
 
 DEFAULT_COMPONENTS_STUDY = [
-    StudyRow(9, 0.6432426705208532, 1.039733723129833, 1.2043619965296224, (1.0169323561719117, 1.391791636887333),
-             49.229200075000335),
+    StudyRow(9, 0.6073778473200584, 0.955760924270746, 0.1639787081418453, (0.005608896320088708, 0.32234851996360186),
+             5.687231733000317),
     StudyRow(DEFAULT_RUN["components"], DEFAULT_RUN["value_start"], DEFAULT_RUN["value_mean"],
              DEFAULT_RUN["return_mean"], (DEFAULT_RUN["return_ci"][0], DEFAULT_RUN["return_ci"][1]),
              DEFAULT_RUN["solve_s"]),
-    StudyRow(30, 1.5110054064904481, 2.13614657865694, 1.5920341529983901, (1.4448872445711147, 1.7391810614256655),
-             79.27750457000002),
-    StudyRow(40, 1.4846184688003088, 2.0940113513380014, 1.5371093132001692, (1.3854862661289706, 1.6887323602713677),
-             168.36379086499983),
+    StudyRow(30, 1.0182032102267407, 1.527057576815, 1.5749525975069278, (1.4317617484256469, 1.7181434465882088),
+             18.92571954799996),
+    StudyRow(40, 1.5430150632960236, 2.192373251288785, 1.5142894658646122, (1.3674435913731133, 1.661135340356111),
+             23.041847138999856),
 ]
 
 DEFAULT_GRID_STUDY = [
-    StudyRow(100, 2.0586558980449077, 2.700185058242229, 1.577650226204502, (1.4229760207628492, 1.7323244316461548),
-             3.8717356950000976),
-    StudyRow(200, 1.9181369365723806, 2.5634773490950975, 1.5756722513740145, (1.421494987589202, 1.729849515158827),
-             11.133057799000198),
+    StudyRow(100, 1.9754799212124206, 2.6195136243905144, 1.5705970218555905, (1.4157287609951377, 1.7254652827160433),
+             0.2867912779997823),
+    StudyRow(200, 1.9576667710250375, 2.6058695616691505, 1.5758297061194495, (1.4213081769696836, 1.7303512352692154),
+             0.48555969900007767),
     StudyRow(DEFAULT_RUN["grid_points"], DEFAULT_RUN["discrete_value_start"], DEFAULT_RUN["discrete_value_mean"],
              DEFAULT_RUN["discrete_return_mean"],
              (DEFAULT_RUN["discrete_return_ci"][0], DEFAULT_RUN["discrete_return_ci"][1]),
              DEFAULT_RUN["discrete_solve_s"]),
-    StudyRow(800, 1.9519540451482071, 2.5783452271620875, 1.5641588942057636, (1.4095713415320552, 1.718746446879472),
-             76.53544881499965),
+    StudyRow(800, 1.9182718430427248, 2.560658643312816, 1.5440680768823238, (1.3866628018878533, 1.7014733518767944),
+             3.376057049999872),
 ]
 
 #: (margin past each wall, leak, value at the start belief, mean value over the beliefs).
 DEFAULT_OPEN_GRIDS = [
-    (0.0, False, 2.0627455198724807, 2.6998278317823257),
-    (10.0, False, 2.062793929767786, 2.735159053408664),
-    (10.0, True, 1.815094379651808, 2.5895414793073837),
+    (0.0, False, 1.9121325161504896, 2.5592501195589477),
+    (10.0, False, 1.9337164783929908, 2.624529635603572),
+    (10.0, True, 1.7735032224322291, 2.5539985360876933),
 ]

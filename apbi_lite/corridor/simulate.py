@@ -21,6 +21,7 @@ from typing import Protocol
 import numpy as np
 
 from ..primer.pomdp import DiscretePOMDP, belief_update
+from ..ties import first_best
 from .backup import AlphaSet
 from .belief import BELIEF_COMPONENTS, update
 from .discretise import grid_beliefs
@@ -143,7 +144,7 @@ class DiscreteAgent:
 
     def act(self) -> int:
         """The action of the alpha-vector best at the belief."""
-        return int(self.actions[np.argmax(self.alphas @ self.belief)])
+        return int(self.actions[first_best(self.alphas @ self.belief)])
 
     def observe(self, action: int, observation: int) -> None:
         """Bayes' rule on the grid (the primer's belief update)."""

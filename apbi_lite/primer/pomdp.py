@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..ties import first_best, reaches
 
 #: How far a probability row may be from summing to 1 and still count as a distribution.
 SUM_TOLERANCE = 1e-9
@@ -327,10 +328,10 @@ def point_backup(model: DiscretePOMDP, alphas: np.ndarray,
     choice does not change the value at b)."""
     beliefs = model.check_beliefs(beliefs, "beliefs").reshape(-1, len(model.states))
     g = _projections(model, np.asarray(alphas, dtype=float))
-    choice = np.einsum("aois,ns->naoi", g, beliefs).argmax(axis=-1)  # (n, a, o)
+    choice = first_best(np.einsum("aois,ns->naoi", g, beliefs))  # (n, a, o)
     best_next = np.take_along_axis(g[None], choice[..., None, None], axis=3)[..., 0, :]
     per_action = model.R.T[None] + best_next.sum(axis=2)  # (n, a, s)
-    root = np.einsum("nas,ns->na", per_action, beliefs).argmax(axis=1)
+    root = first_best(np.einsum("nas,ns->na", per_action, beliefs), axis=1)
     vectors = per_action[np.arange(len(beliefs)), root]
     _, first = np.unique(vectors, axis=0, return_index=True)
     first = np.sort(first)
@@ -350,7 +351,7 @@ def expand_beliefs(model: DiscretePOMDP, beliefs: np.ndarray, rounds: int = 1) -
                           for o, p in enumerate(observation_probabilities(model, b, a)) if p > 0]
             distance = [np.abs(np.array(points) - s).sum(axis=1).min() for s in successors]
             if max(distance) > SUM_TOLERANCE:
-                points.append(successors[int(np.argmax(distance))])
+                points.append(successors[int(first_best(distance))])
     return np.array(points)
 
 
@@ -378,19 +379,22 @@ def perseus_stage(old_values: np.ndarray, backup: Callable[[int], tuple[Any, np.
     random belief n not yet improved (``backup(n)`` gives the new alpha and its values at
     every belief); if that lowers the value at n, take the old alpha best at n instead
     (``keep(n)``, same shape); then every belief whose value under the new set reaches
-    its old value counts as improved. Returns the new alphas (the set of V_{n+1}) and the
-    values of V_{n+1} at the beliefs, which are never below ``old_values``."""
+    its old value counts as improved. "Lowers" and "reaches" allow
+    :data:`apbi_lite.ties.TIE_TOLERANCE` (:func:`~apbi_lite.ties.reaches`), so that which
+    beliefs are left, and so the random order, does not hang on rounding. Returns the new
+    alphas (the set of V_{n+1}) and the values of V_{n+1} at the beliefs, which are never
+    below ``old_values`` by more than that."""
     new_values = np.full(len(old_values), -np.inf)
     alphas: list[Any] = []
     todo = np.ones(len(old_values), dtype=bool)
     while todo.any():
         n = int(rng.choice(np.flatnonzero(todo)))
         alpha, values = backup(n)
-        if values[n] < old_values[n]:
+        if not reaches(values[n], old_values[n]):
             alpha, values = keep(n)
         alphas.append(alpha)
         new_values = np.maximum(new_values, values)
-        todo &= new_values < old_values
+        todo &= ~reaches(new_values, old_values)
         todo[n] = False  # even if recomputing the old alpha's value there rounded it down
     return alphas, new_values
 
@@ -402,9 +406,9 @@ def _backups_at(model: DiscretePOMDP, alphas: np.ndarray, beliefs: np.ndarray) -
     g = np.stack([np.stack([model.T[a] @ (model.Z[a, :, o][:, None] * alphas.T) for o in range(nO)])
                   for a in range(nA)]).transpose(0, 1, 3, 2) * model.gamma  # (a, o, i, s)
     scores = (beliefs @ g.reshape(-1, len(model.states)).T).reshape(len(beliefs), nA, nO, len(alphas))
-    choice = scores.argmax(axis=-1)  # (n, a, o)
+    choice = first_best(scores)  # (n, a, o)
     per_action = model.R.T[None] + g[np.arange(nA)[None, :, None], np.arange(nO)[None, None, :], choice].sum(axis=2)
-    root = np.einsum("nas,ns->na", per_action, beliefs).argmax(axis=1)
+    root = first_best(np.einsum("nas,ns->na", per_action, beliefs), axis=1)
     return per_action[np.arange(len(beliefs)), root], root
 
 
@@ -417,7 +421,7 @@ def _perseus_stage_discrete(model: DiscretePOMDP, alphas: np.ndarray, actions: n
     old = beliefs @ alphas.T
 
     def keep(n: int) -> tuple[tuple[np.ndarray, int], np.ndarray]:
-        j = int(old[n].argmax())
+        j = int(first_best(old[n]))
         return (alphas[j], int(actions[j])), old[:, j]
 
     chosen, values = perseus_stage(values, lambda n: ((vectors[n], int(roots[n])), table[:, n]), keep, rng)

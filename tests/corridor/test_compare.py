@@ -1,6 +1,6 @@
 """apbi_lite.corridor.compare and the discrete Perseus: the two solvers over the same
 belief set and in the same simulator (at the CLI's default settings, solved once for the
-module: about 45 s of CPU), the recorded default run notebook 08 prints, and the
+module: about 20 s), the recorded default run notebook 08 prints, and the
 convergence in K and in the grid (smaller belief sets)."""
 
 import numpy as np
@@ -20,24 +20,39 @@ def comparison():
     return compare(MODEL, Settings())
 
 
+#: How far a recorded value may be from a new run of it under the same lock on another
+#: machine: BLAS kernels round the sums differently in their last bits (1e-16 relative),
+#: and 100 stages carry that forward; every choice the solvers make stays the same
+#: (apbi_lite.ties), so nothing larger can move. Counts and settings must be equal.
+RECORD_RTOL = 1e-9
+
+
+@pytest.mark.slow
 def test_the_default_run_is_the_recorded_one_notebook_08_prints(comparison):
     d = comparison.to_dict()
     timings = {"solve_s", "discrete_solve_s", "wall_s"}
     assert set(d) == set(DEFAULT_RUN)
-    for key in set(d) - timings:
-        assert np.allclose(d[key], DEFAULT_RUN[key], rtol=1e-6, atol=1e-12), key
+    for key in sorted(set(d) - timings):
+        if isinstance(DEFAULT_RUN[key], int):
+            assert d[key] == DEFAULT_RUN[key], key
+        elif key == "inner_product_max_error":  # quadrature's rounding: that it stays at it
+            assert d[key] < 1e-12 and DEFAULT_RUN[key] < 1e-12
+        else:
+            assert np.allclose(d[key], DEFAULT_RUN[key], rtol=RECORD_RTOL, atol=0), key
 
 
+@pytest.mark.slow
 def test_both_solvers_rank_the_belief_set_alike_but_value_it_apart(comparison):
     d = comparison.to_dict()
     assert d["value_correlation"] > 0.95
     assert d["inner_product_max_error"] < 1e-3
     # Not agreement: at the defaults the continuous values lie below the discrete ones,
-    # their intervals apart (notebook 08, section 5, says what differs; not resolved).
+    # their intervals apart (notebook 08, section 5, says what differs).
     assert d["value_ci"][1] < d["discrete_value_ci"][0]
     assert d["value_start"] < d["discrete_value_start"]
 
 
+@pytest.mark.slow
 def test_both_policies_return_alike_and_far_above_the_random_policy(comparison):
     d = comparison.to_dict()
     assert d["discrete_return_ci"][0] <= d["return_mean"] <= d["discrete_return_ci"][1]
@@ -45,6 +60,7 @@ def test_both_policies_return_alike_and_far_above_the_random_policy(comparison):
     assert len(comparison.returns.returns) == 100 and comparison.returns.states.shape == (100, 31)
 
 
+@pytest.mark.slow
 def test_every_policy_meets_the_same_start_states(comparison):
     assert np.array_equal(comparison.returns.states[:, 0], comparison.random_returns.states[:, 0])
     assert np.array_equal(comparison.returns.states[:, 0], comparison.discrete_returns.states[:, 0])
