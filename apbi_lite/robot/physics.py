@@ -24,8 +24,9 @@ glass count as not poured in (``in_source``).
 The glass tilts to level (90 degrees, ``Layout.hold_tilt_deg``), where the water model
 has emptied it, and while held turns on slowly by ``Layout.drain_tilt_deg`` (2 degrees
 over 2 s): held level, a row of spheres stays lying along the glass's wall (measured
-with MuJoCo 4.1.0 on the 300-sample pour, held for 2 s: level, 133 of 150 spheres end
-in the target and 15 stay in the source glass; turning on by 2 degrees, 149 and 0).
+with MuJoCo 4.2.0, the lock's, and 4.1.0 alike on the 300-sample pour, held for 2 s:
+level, 133 of 150 spheres end in the target and 15 stay in the source glass; turning on
+by 2 degrees, 149 and 0).
 mujoco is imported on first use.
 """
 

@@ -296,16 +296,18 @@ def test_more_water_than_planned_spills_on_the_way(pour):
     assert water.poured_volume == pytest.approx(0.4 * math.pi * INNER_RADIUS**2 * INNER_HEIGHT)
 
 
+@pytest.mark.physics
 def test_a_pour_50_mm_off_lands_outside_in_both_verdicts():
     from apbi_lite.robot.physics import simulate_pour
 
     off = plan_pour({"x": 37.0, "y": -8.0, "z": 40.0})  # 50 mm off in y
     assert off.outcome.landed_share < 0.1 and not off.outcome.lands_in_glass
     # the spheres leave as a sheet as wide as the mouth, whose near edge reaches the
-    # opening: 19 of 60 land in (MuJoCo 4.1.0), a miss by the verdict's 90%
+    # opening: 16 of 60 land in (the lock's MuJoCo 4.2.0; 19 with 4.1.0), a miss by the verdict's 90%
     assert simulate_pour(off, particles=60).share < 0.5
 
 
+@pytest.mark.physics
 def test_held_level_a_row_of_spheres_stays_and_turning_on_past_level_drains_it(pour):
     from apbi_lite.robot.physics import simulate_pour
 
@@ -315,6 +317,7 @@ def test_held_level_a_row_of_spheres_stays_and_turning_on_past_level_drains_it(p
     assert drained.in_source == 0 and drained.share >= 0.9
 
 
+@pytest.mark.physics
 def test_the_physics_run_is_deterministic_for_a_seed(pour):
     from apbi_lite.robot.physics import simulate_pour
 

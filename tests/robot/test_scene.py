@@ -165,6 +165,7 @@ def test_the_main_cli_runs_pour(tmp_path, capsys):
     assert json.loads(capsys.readouterr().out)["lands_in_glass"] is True
 
 
+@pytest.mark.physics
 def test_pour_physics_reports_the_spheres_in_the_target(tmp_path, capsys):
     from apbi_lite import cli
 
