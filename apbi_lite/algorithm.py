@@ -84,17 +84,37 @@ def next_axis_terms(reward: np.ndarray, beliefs: np.ndarray, reading: Reading = 
     return reward * beliefs
 
 
+@dataclass(frozen=True)
+class AtSamples:
+    """Each axis's Gaussians evaluated at its samples, once: R_a (..., 1, n_a) and b_{a,o}
+    (..., observers, n_a). They serve the axis's own V and the previous axis's backup; the
+    first n samples' are a prefix (:meth:`first`), so that a study of nested draws
+    (:func:`apbi_lite.convergence.study.uniform_study`) evaluates them once for every count."""
+
+    rewards: list[np.ndarray]
+    beliefs: list[np.ndarray]
+
+    @classmethod
+    def of(cls, sensors: SensorGaussians, samples: Sequence[np.ndarray]) -> AtSamples:
+        return cls([sensors.reward(a, u)[..., None, :] for a, u in enumerate(samples)],
+                   [sensors.belief(a, u) for a, u in enumerate(samples)])
+
+    def first(self, n: int) -> AtSamples:
+        """The same for each axis's first ``n`` samples."""
+        return AtSamples([r[..., :n] for r in self.rewards], [b[..., :n] for b in self.beliefs])
+
+
 def observer_values(task: Task, samples: Sequence[np.ndarray], reading: Reading = DEFAULT,
-                    sensors: SensorGaussians | None = None) -> list[np.ndarray]:
+                    sensors: SensorGaussians | None = None, at_samples: AtSamples | None = None) -> list[np.ndarray]:
     """V_{a,o}(u) for every axis: a list of (..., observers, n_a) arrays.
 
     ``samples`` holds one (..., n_a) array per axis (leading dimensions, e.g. seeds,
-    broadcast through).
+    broadcast through); ``at_samples``, the Gaussians already evaluated there, if given.
     """
     g = sensors or SensorGaussians.of(task, reading)
     widths = np.diff(sample_bounds(task, reading), axis=1)[:, 0]
-    rewards = [g.reward(a, u)[..., None, :] for a, u in enumerate(samples)]  # each axis's once:
-    beliefs = [g.belief(a, u) for a, u in enumerate(samples)]  # it serves its own V and the backup
+    at = at_samples or AtSamples.of(g, samples)
+    rewards, beliefs = at.rewards, at.beliefs
     out = []
     for a, (r, b) in enumerate(zip(rewards, beliefs)):
         if a + 1 < len(samples):
@@ -123,9 +143,10 @@ class Picks:
 
 
 def apbi(task: Task, samples: Sequence[np.ndarray], reading: Reading = DEFAULT,
-         sensors: SensorGaussians | None = None) -> Picks:
-    """Run APBI on the given samples (one (..., n_a) array per axis) and pick per axis."""
-    values = [combine(v, reading) for v in observer_values(task, samples, reading, sensors)]
+         sensors: SensorGaussians | None = None, at_samples: AtSamples | None = None) -> Picks:
+    """Run APBI on the given samples (one (..., n_a) array per axis) and pick per axis
+    (``at_samples``: the Gaussians already evaluated there, see :class:`AtSamples`)."""
+    values = [combine(v, reading) for v in observer_values(task, samples, reading, sensors, at_samples)]
     index = np.stack([v.argmax(axis=-1) for v in values], axis=-1)
     policy = np.stack([np.take_along_axis(np.asarray(u, dtype=float), i[..., None], axis=-1)[..., 0]
                        for u, i in zip(samples, np.moveaxis(index, -1, 0))], axis=-1)

@@ -16,9 +16,17 @@ SQRT_2PI = float(np.sqrt(2.0 * np.pi))
 
 
 def pdf(u, mean, sd):
-    """Normal density N(u; mean, sd^2), broadcasting over arrays (Definition 4)."""
-    z = (np.asarray(u, dtype=float) - mean) / sd
-    return np.exp(-0.5 * z * z) / (sd * SQRT_2PI)
+    """Normal density N(u; mean, sd^2), broadcasting over arrays (Definition 4): the
+    arithmetic of exp(-z^2 / 2) / (sd sqrt(2 pi)), z = (u - mean) / sd, in two arrays
+    reused in place rather than one per step (the solvers' largest arrays pass through it)."""
+    u, mean, sd = (np.asarray(a, dtype=float) for a in (u, mean, sd))
+    z = np.subtract(u, mean, out=np.empty(np.broadcast_shapes(u.shape, mean.shape, sd.shape)))
+    z /= sd
+    out = np.multiply(-0.5, z, out=np.empty_like(z))
+    out *= z
+    np.exp(out, out=out)
+    out /= sd * SQRT_2PI
+    return out[()]  # a number for numbers, as the arithmetic would give
 
 
 def from_interval(lo, hi, divisor: float):

@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from apbi_lite import gaussian
-from apbi_lite.algorithm import apbi, observer_values
+from apbi_lite.algorithm import AtSamples, SensorGaussians, apbi, observer_values
 from apbi_lite.exact import axis_objectives
 from apbi_lite.literal import LiteralTrace, apbi_literal
 from apbi_lite.readings import DEFAULT, LATER_OPTIONS, OPTIONS, Reading
@@ -41,6 +41,21 @@ def test_vectorised_picks_the_same_samples_as_the_literal_transcription(reading)
         assert list(fast.policy) == policy
         for v_fast, v_literal in zip(fast.values, values):
             np.testing.assert_allclose(v_fast, v_literal, rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize("reading", [DEFAULT, *DEFAULT.variations()], ids=lambda r: r.label())
+def test_gaussians_evaluated_once_for_the_largest_count_serve_every_smaller_one(reading):
+    """uniform_study evaluates each seed's Gaussians at its largest count once and slices
+    them for the smaller counts (nested draws): the same values, to the last bit."""
+    task = paper_task()
+    sensors = SensorGaussians.of(task, reading)
+    samples = uniform_samples(task, 300, range(40), reading)
+    once = AtSamples.of(sensors, samples)
+    for n in (1, 20, 54, 299, 300):
+        first = [u[:, :n] for u in samples]
+        fresh, sliced = apbi(task, first, reading, sensors), apbi(task, first, reading, sensors, once.first(n))
+        assert np.array_equal(fresh.index, sliced.index)
+        assert all(np.array_equal(a, b) for a, b in zip(fresh.values, sliced.values))
 
 
 def test_the_value_of_one_sample_by_hand():

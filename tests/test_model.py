@@ -42,6 +42,19 @@ def test_pdf_matches_scipy():
     np.testing.assert_allclose(gaussian.pdf(u, 20.0, 3.5), stats.norm(20.0, 3.5).pdf(u), rtol=1e-12)
 
 
+@pytest.mark.parametrize("u, mean, sd", [(0.0, 0.0, 1.0), (np.arange(5), 2, 1), (0.0, 0.0, np.array([1.0, 2.0, 3.0])),
+                                         (np.linspace(0, 150, 33)[:, None, None], np.array([[36.0], [42.0]]),
+                                          np.array([[2.0, 3.5]]))])
+def test_pdf_is_the_textbook_arithmetic_to_the_last_bit_in_every_broadcast_shape(u, mean, sd):
+    """pdf reuses its arrays in place; every result, recorded ones included, rests on its
+    being the same arithmetic as the formula written out."""
+    z = (np.asarray(u, dtype=float) - mean) / sd
+    expected = np.exp(-0.5 * z * z) / (sd * gaussian.SQRT_2PI)
+    got = gaussian.pdf(u, mean, sd)
+    assert np.shape(got) == np.shape(expected) and np.array_equal(got, expected)
+    assert isinstance(got, np.ndarray) == isinstance(expected, np.ndarray)
+
+
 def test_interval_becomes_midpoint_and_rule_width():
     mean, sd = gaussian.from_interval(35, 44, DEFAULT.sigma_divisor)
     assert mean == 39.5 and sd == pytest.approx(9 / 4)

@@ -201,15 +201,16 @@ def method_counts(method: str) -> tuple[int, ...]:
 
 
 def evaluations_needed(task: Task, seeds: int | Iterable[int] = 1000, reading: Reading = DEFAULT,
-                       mm: float = 1.0, share: float = 0.95) -> dict[str, Threshold]:
-    """Per method of :data:`EVALUATION_METHODS`, the evaluations per axis from which
+                       mm: float = 1.0, share: float = 0.95,
+                       methods: Iterable[str] = EVALUATION_METHODS) -> dict[str, Threshold]:
+    """Per method of ``methods`` (:data:`EVALUATION_METHODS`), the evaluations per axis from which
     ``share`` of seeds are within ``mm`` of the continuous optimum on every axis, with a
     bootstrap interval over the seeds (:func:`threshold`): "uniform, paper" is APBI as
     the paper runs it (:data:`PAPER_COUNTS`), "uniform, limit" the paper's samples on the
     limit objective (every n to :data:`UNIFORM_N_MAX`), then each design and scheme (at
     :data:`BUDGETS`). About a minute per task for 1,000 seeds."""
     return {m: threshold(method_counts(m), successes(task, m, method_counts(m), seeds, reading, mm), share)
-            for m in EVALUATION_METHODS}
+            for m in methods}
 
 
 #: :func:`evaluations_needed` on each of :data:`TASKS` for seeds 0..999, as recorded from

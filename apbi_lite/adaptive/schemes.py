@@ -41,8 +41,23 @@ def round_sizes(budget: int, first: int, step: int) -> list[int]:
 
 def _top(values: np.ndarray, m: int) -> np.ndarray:
     """Indices (..., m) of the m largest values along the last axis, best first; ties
-    go to the earlier point (a stable sort of the negated values)."""
-    return np.argsort(-values, axis=-1, kind="stable")[..., :m]
+    go to the earlier point: what a stable sort of the negated values gives, found by
+    ``argmax`` or a partition (a full sort of every seed's points took most of a search's time)."""
+    n = values.shape[-1]
+    if m == 1:
+        return np.argmax(values, axis=-1)[..., None]
+    if m >= n:
+        return np.argsort(-values, axis=-1, kind="stable")[..., :m]
+    kth = -np.partition(-values, m - 1, axis=-1)[..., m - 1:m]  # the m-th largest value
+    above, tied = values > kth, values == kth
+    need = m - above.sum(axis=-1, keepdims=True)  # places left for the values tied at it
+    chosen = above | tied
+    crowded = (tied.sum(axis=-1, keepdims=True) > need)[..., 0]  # more ties than places: the earliest
+    if crowded.any():
+        chosen[crowded] = above[crowded] | (tied[crowded] & (np.cumsum(tied[crowded], axis=-1) <= need[crowded]))
+    index = np.nonzero(chosen.reshape(-1, n))[1].reshape(*values.shape[:-1], m)  # m a row, in index order
+    order = np.argsort(-np.take_along_axis(values, index, axis=-1), axis=-1, kind="stable")
+    return np.take_along_axis(index, order, axis=-1)
 
 
 @dataclass

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..algorithm import Picks, SensorGaussians, apbi, combine, observer_values
+from ..algorithm import AtSamples, Picks, SensorGaussians, apbi, combine, observer_values
 from ..exact import closed_form, sample_density
 from ..paper import TABLE2, TABLE2_SAMPLES
 from ..readings import DEFAULT, Reading
@@ -42,8 +42,9 @@ def uniform_study(task: Task | None = None, samples: Iterable[int] = TABLE2_SAMP
     picks: dict[int, list[np.ndarray]] = {n: [] for n in counts}
     for start in range(0, len(seed_values), SEED_BLOCK):
         block = uniform_samples(task, counts[-1], seed_values[start:start + SEED_BLOCK], reading)
+        at_samples = AtSamples.of(sensors, block)  # nested draws: each count's are a prefix
         for n in counts:
-            picks[n].append(apbi(task, [u[:, :n] for u in block], reading, sensors).policy)
+            picks[n].append(apbi(task, [u[:, :n] for u in block], reading, sensors, at_samples.first(n)).policy)
     rows = []
     for n in counts:
         p = np.concatenate(picks[n])

@@ -253,13 +253,32 @@ def test_figures_draw(monkeypatch):
         plt.close(fig)
 
 
-def test_recorded_evaluations_are_what_the_package_computes():
-    """Notebook 06 prints :data:`adaptive.RECORDED_EVALUATIONS` instead of recomputing it
-    (about a minute a task): recompute Table 1's row here, over the seeds it was recorded
-    for; ``python -m benchmarks adaptive`` recomputes every task's and says whether each
-    still matches."""
+@pytest.mark.parametrize("m", [1, 2, 5, 10, 40, 41])
+def test_the_top_points_are_a_stable_sorts_ties_and_all(m):
+    """schemes._top finds what a stable sort of the negated values gives (its old form),
+    on values with many ties and -inf among them."""
+    rng = np.random.default_rng(m)
+    for _ in range(40):
+        values = np.round(rng.standard_normal((int(rng.integers(1, 30)), 40)), int(rng.integers(0, 3)))
+        values[rng.random(values.shape) < 0.1] = -np.inf
+        expected = np.argsort(-values, axis=-1, kind="stable")[..., :m]
+        assert np.array_equal(schemes._top(values, m), expected)
+
+
+def test_every_task_and_method_has_a_recorded_evaluation():
     assert set(A.RECORDED_EVALUATIONS) == set(A.TASKS)
-    assert A.evaluations_needed(A.TASKS["paper"](), A.RECORDED_SEEDS) == A.RECORDED_EVALUATIONS["paper"]
+    assert all(list(row) == list(A.EVALUATION_METHODS) for row in A.RECORDED_EVALUATIONS.values())
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", A.EVALUATION_METHODS)
+def test_recorded_evaluations_are_what_the_package_computes(method):
+    """Notebook 06 prints :data:`adaptive.RECORDED_EVALUATIONS` instead of recomputing it
+    (about a minute a task): recompute Table 1's row here, a method a test (1-20 s each),
+    over the seeds it was recorded for; ``python -m benchmarks adaptive`` recomputes every
+    task's and says whether each still matches."""
+    assert A.evaluations_needed(A.TASKS["paper"](), A.RECORDED_SEEDS, methods=[method]) == \
+        {method: A.RECORDED_EVALUATIONS["paper"][method]}
 
 
 def test_format_evaluations_says_when_a_method_never_gets_there():
