@@ -9,6 +9,9 @@ process the test starts (the server, its kernels and what they start, such as no
 The student's copy is every cell of the notebook but the solutions, which hold no explorer
 (tests/test_student.py); the solutions run in the book's run of the full notebook, which
 nbval checks (tests/nbval_book.py). So each notebook executes once here and once there.
+The kernels run as for a committed notebook (``book.COMMITTED_ENV``): notebook 07 shows a
+note in place of its 3-D page, whose animation, drawn in software, cost a tenth of this
+test's time; tests/robot/test_scene.py plays that page in chromium.
 
 The ``browser`` fixture (tests/conftest.py) needs chromium: without it this test skips
 outside CI, saying so, and fails in CI. The notebooks run from a copy, so JupyterLab's
@@ -33,7 +36,7 @@ import psutil
 import pytest
 from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
-from apbi_lite.book import notebook_paths, strip_solutions
+from apbi_lite.book import COMMITTED_ENV, notebook_paths, strip_solutions
 from apbi_lite.widgets import METADATA_KEY
 from tests.conftest import free_port
 
@@ -147,8 +150,9 @@ def lab(tmp_path_factory, browser):
         target.parent.mkdir(parents=True, exist_ok=True)
         target.write_text(json.dumps(value))
     port, token = free_port(), secrets.token_hex(16)
-    env = {**os.environ, "JUPYTERLAB_SETTINGS_DIR": str(settings), "JUPYTERLAB_WORKSPACES_DIR": str(home / "ws"),
-           "JUPYTER_RUNTIME_DIR": str(home / "runtime"), "PYTHONPATH": str(ROOT), MARKER: token}
+    env = {**os.environ, **COMMITTED_ENV, "JUPYTERLAB_SETTINGS_DIR": str(settings),
+           "JUPYTERLAB_WORKSPACES_DIR": str(home / "ws"), "JUPYTER_RUNTIME_DIR": str(home / "runtime"),
+           "PYTHONPATH": str(ROOT), MARKER: token}
     command = [sys.executable, "-m", "jupyter", "lab", "--no-browser", "--ip=127.0.0.1", f"--port={port}",
                "--ServerApp.port_retries=0", f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={folder}",
                "--LabApp.expose_app_in_browser=True", "--LabApp.news_url=",

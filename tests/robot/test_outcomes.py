@@ -1,6 +1,7 @@
 """The stored outcome rows notebook 07 prints are what the package computes today: the
 policies are the solver's, and every row's clearance, ballistic share and MuJoCo count
-is recomputed (5-20 s a row, one test a row so that the workers share them)."""
+is recomputed (5-20 s a row, one test a row so that the workers share them; the default
+pour's row by the command line's test, tests/robot/test_scene.py)."""
 
 import mujoco
 import pytest
@@ -9,6 +10,8 @@ import apbi_lite
 from apbi_lite.robot.tables import format_outcomes, outcome_rows, stored_outcomes
 
 ROWS = stored_outcomes()
+#: The row the command line's default pour is (tests/robot/test_scene.py recomputes it there).
+DEFAULT_ROW = "300 samples (seed 0)"
 
 
 def test_the_stored_policies_are_the_solvers():
@@ -32,7 +35,8 @@ def test_the_rows_were_counted_by_the_locked_mujoco():
 
 @pytest.mark.slow
 @pytest.mark.physics
-@pytest.mark.parametrize("stored", ROWS, ids=[row["name"] for row in ROWS])
+@pytest.mark.parametrize("stored", [r for r in ROWS if r["name"] != DEFAULT_ROW],
+                         ids=[r["name"] for r in ROWS if r["name"] != DEFAULT_ROW])
 def test_every_stored_row_is_recomputed(stored):
     (now,) = outcome_rows({stored["name"]: stored["policy"]})
     assert (now["name"], now["mujoco"], now["particles"]) == (stored["name"], stored["mujoco"], stored["particles"])

@@ -19,6 +19,7 @@ from apbi_lite.robot import plan_pour
 from apbi_lite.robot.model import GLASS_LINK
 from apbi_lite.robot.physics import PARTICLES
 from apbi_lite.robot.scene import EMPTY, FPS, HIDDEN, key_samples, live_servers, pour_animation, pour_page, visualizer
+from apbi_lite.robot.tables import stored_outcomes
 from apbi_lite.robot.water import full_volume, spill_tilt
 
 JSON_KEYS = {"policy", "waypoints", "max_position_error_mm", "max_rotation_error_deg", "max_joint_step_deg",
@@ -175,6 +176,9 @@ def test_pour_physics_reports_the_spheres_in_the_target(tmp_path, capsys):
     assert physics["share"] == physics["in_target"] / physics["particles"] and physics["simulated_s"] > 5
     assert physics["poured_share"] == physics["in_target"] / (physics["particles"] - physics["in_source"])
     assert physics["particles"] == PARTICLES and 0 < physics["in_target"] <= PARTICLES
+    # the default pour is the stored row of 300 samples, seed 0: this run is its recomputation
+    (row,) = [r for r in stored_outcomes() if r["name"] == "300 samples (seed 0)"]
+    assert (physics["in_target"], physics["in_source"]) == (row["in_target"], row["in_source"])
 
 
 def test_a_pour_that_cannot_be_collision_free_is_one_line_and_status_2(tmp_path, capsys):
