@@ -12,6 +12,7 @@ values closer than :data:`TIE_TOLERANCE` are a tie: the first candidate wins
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 #: Two values closer than this, relative to their size (at least 1), are a tie: far above
 #: the last bits' noise (1e-16 relative), far below any difference the solvers mean.
@@ -22,15 +23,15 @@ def _slack(values: np.ndarray) -> np.ndarray:
     return TIE_TOLERANCE * np.maximum(1.0, np.abs(values))
 
 
-def first_best(scores: np.ndarray, axis: int = -1) -> np.ndarray:
+def first_best(scores: ArrayLike, axis: int = -1) -> np.ndarray:
     """The index of the best score along ``axis``, ties within :data:`TIE_TOLERANCE` going
     to the first: ``argmax`` made independent of rounding in the last bits."""
-    scores = np.asarray(scores, dtype=float)
-    best = scores.max(axis=axis, keepdims=True)
-    return np.argmax(scores >= best - _slack(best), axis=axis)
+    s = np.asarray(scores, dtype=float)
+    best = s.max(axis=axis, keepdims=True)
+    return np.argmax(s >= best - _slack(best), axis=axis)
 
 
-def reaches(values: np.ndarray, targets: np.ndarray) -> np.ndarray:
+def reaches(values: ArrayLike, targets: ArrayLike) -> np.ndarray:
     """Whether each value is at least its target, within :data:`TIE_TOLERANCE`."""
-    values, targets = np.asarray(values, dtype=float), np.asarray(targets, dtype=float)
-    return values >= targets - _slack(targets)
+    v, t = np.asarray(values, dtype=float), np.asarray(targets, dtype=float)
+    return v >= t - _slack(t)

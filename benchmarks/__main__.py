@@ -1,4 +1,5 @@
-"""Run the benchmarks: ``python -m benchmarks [NAME ...]`` (``make bench``).
+"""Run the benchmarks: ``python -m benchmarks [NAME ...]`` (``make bench``: all but those
+run only on request, :data:`ON_REQUEST`).
 
 Each ``bench_*.py`` module here has a ``main()`` that prints side-by-side figures from
 one run. They report, they do not assert: timings on a shared machine are noisy.
@@ -9,10 +10,14 @@ import pkgutil
 import sys
 from pathlib import Path
 
+#: Run only when named: ``tests`` runs the whole test suite from cold (minutes, and it
+#: clears the book's cache of executed notebooks).
+ON_REQUEST = {"bench_tests"}
+
 
 def main(argv: list[str]) -> int:
     names = sorted(m.name for m in pkgutil.iter_modules([str(Path(__file__).parent)]) if m.name.startswith("bench_"))
-    chosen = [f"bench_{a.removeprefix('bench_')}" for a in argv] or names
+    chosen = [f"bench_{a.removeprefix('bench_')}" for a in argv] or [n for n in names if n not in ON_REQUEST]
     unknown = sorted(set(chosen) - set(names))
     if unknown:
         print(f"benchmarks: unknown benchmark {', '.join(unknown)}; choose from {', '.join(names)}", file=sys.stderr)
