@@ -62,11 +62,17 @@ def lock(session: nox.Session) -> None:
     """Write this Python's lock: 3.11's takes the newest releases pyproject.toml allows,
     the others follow its releases (``--upgrade`` is passed on, e.g. ``nox -s lock -- --upgrade``)."""
     session.install("pip-tools>=7.4")
-    options = [*LOCK_OPTIONS, *session.posargs]
+    options, env = [*LOCK_OPTIONS, *session.posargs], {}
     if session.python != MAIN:
         held = session.create_tmp() + "/held.txt"
         pins = re.findall(r"^([A-Za-z0-9_.\-]+==[^\s;\\]+)", lock_file(MAIN).read_text(), re.MULTILINE)
         Path(held).write_text("\n".join(p for p in pins if not p.startswith("torch==")) + "\n")
         options += ["-c", held]
+        # Without this machine's wheels (the find-links of pip's environment and user config):
+        # torch==2.13.0 would match the local 2.13.0+cpu file for Python 3.11 and take its hash in
+        # place of PyPI's wheels'. Made anew each time (held to 3.11's releases in any case), since
+        # pip-compile keeps an old lock's hashes.
+        env.update(PIP_FIND_LINKS="", PIP_CONFIG_FILE=os.devnull)
+        lock_file(session.python).unlink(missing_ok=True)
     session.run("pip-compile", *options, "-o", str(lock_file(session.python).relative_to(ROOT)),
-                "pyproject.toml", "requirements/pins.in")
+                "pyproject.toml", "requirements/pins.in", env=env)
