@@ -317,8 +317,8 @@ def cache_folder(out: Path) -> Path:
 
 def book_runs(paths: list[Path], cache: Path) -> list[nbformat.NotebookNode]:
     """The notebooks ``paths`` as the book runs them (BOOK_ENV, widget state kept): from the
-    cache folder ``cache`` where it holds them, the others executed and stored there. The
-    tests read nbval's outputs from these runs (tests/nbval_book.py)."""
+    cache folder ``cache`` where it holds them, the others executed and stored there (where
+    nbval's checks read them, tests/nbval_book.py)."""
     notebooks = [nbformat.read(p, as_version=4) for p in paths]
     return executed_notebooks(paths, notebooks, partial(execute, store_widget_state=True, env=BOOK_ENV),
                               open_store(cache))

@@ -117,6 +117,14 @@ def _in_parallel(execute: Execute, jobs: int, work: list[tuple[int, nbformat.Not
             yield running.pop(future), future.result()
 
 
+def cached_run(store: JupyterCacheBase, nb: nbformat.NotebookNode) -> nbformat.NotebookNode | None:
+    """``nb`` with the outputs of the run ``store`` holds of it, or None if it holds none."""
+    try:
+        return store.merge_match_into_notebook(nb, nb_meta=CACHED_METADATA)[1]
+    except KeyError:
+        return None
+
+
 def executed_notebooks(paths: list[Path], notebooks: list[nbformat.NotebookNode], execute: Execute,
                        store: JupyterCacheBase) -> list[nbformat.NotebookNode]:
     """Each notebook executed: from ``store`` if it matches, else run by ``execute`` and stored.
@@ -129,11 +137,9 @@ def executed_notebooks(paths: list[Path], notebooks: list[nbformat.NotebookNode]
     label = [f"[{i + 1}/{len(paths)}] {p.name}" for i, p in enumerate(paths)]
     done: dict[int, nbformat.NotebookNode] = {}
     for i, nb in enumerate(notebooks):
-        try:
-            _, done[i] = store.merge_match_into_notebook(nb, nb_meta=CACHED_METADATA)
-        except KeyError:
-            continue
-        print(f"{label[i]}  cached", flush=True)
+        if (run := cached_run(store, nb)) is not None:
+            done[i] = run
+            print(f"{label[i]}  cached", flush=True)
     stale = [i for i in range(len(paths)) if i not in done]
     if not stale:
         print(f"{len(paths)} notebooks, all cached", flush=True)

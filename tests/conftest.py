@@ -70,6 +70,8 @@ BOOK = ROOT / "build" / "book"
 #: Which test run built the book last (all workers of one run share the id).
 BUILT_FOR = BOOK.parent / ".book-built-for"
 _RUNS: dict[Path, nbformat.NotebookNode] = {}
+#: How this process's build of the book ended: the book, or the error (a build is tried once).
+_BUILT: list[Path | Exception] = []
 
 
 def _run_id() -> str:
@@ -79,27 +81,44 @@ def _run_id() -> str:
 def the_book() -> Path:
     """The book built from the notebooks as they are, once per test run whichever worker
     asks first (the others wait for it): the notebooks whose runs the cache does not hold
-    execute, all at once."""
+    execute, all at once. A failed build raises its NotebookFailed, here and at every later call."""
     from apbi_lite import book
 
-    BOOK.parent.mkdir(parents=True, exist_ok=True)
-    with FileLock(str(BOOK.parent / ".book.lock")):
-        if not BOOK.exists() or not BUILT_FOR.exists() or BUILT_FOR.read_text() != _run_id():
-            BUILT_FOR.unlink(missing_ok=True)
-            book.build_book(NOTEBOOKS, BOOK)
-            BUILT_FOR.write_text(_run_id())
-    return BOOK
+    if not _BUILT:
+        BOOK.parent.mkdir(parents=True, exist_ok=True)
+        with FileLock(str(BOOK.parent / ".book.lock")):
+            try:
+                if not BOOK.exists() or not BUILT_FOR.exists() or BUILT_FOR.read_text() != _run_id():
+                    BUILT_FOR.unlink(missing_ok=True)
+                    book.build_book(NOTEBOOKS, BOOK)
+                    BUILT_FOR.write_text(_run_id())
+                _BUILT.append(BOOK)
+            except book.NotebookFailed as error:
+                _BUILT.append(error)
+    if isinstance(_BUILT[0], Exception):
+        raise _BUILT[0]
+    return _BUILT[0]
 
 
 def book_run(path: Path) -> nbformat.NotebookNode:
-    """The notebook ``path`` (under notebooks/) as the book ran it: outputs, widget state."""
-    from apbi_lite import book
+    """The notebook ``path`` (under notebooks/) as the book ran it: outputs, widget state.
+    If the book's build failed, the notebooks that ran are still read from its cache, and
+    only those that did not fail their tests, with the build's error."""
+    from apbi_lite import book, book_cache
 
-    if not _RUNS:
-        the_book()
-        paths = book.notebook_paths(NOTEBOOKS)
-        _RUNS.update(zip(paths, book.book_runs(paths, book.cache_folder(BOOK))))
-    return _RUNS[Path(path)]
+    path = Path(path)
+    if path not in _RUNS:
+        try:
+            the_book()
+            failure = None
+        except book_cache.NotebookFailed as error:
+            failure = error
+        store = book_cache.open_store(book.cache_folder(BOOK))
+        run = book_cache.cached_run(store, nbformat.read(path, as_version=4))
+        if run is None:
+            pytest.fail(f"the book's build did not run {path.name}: {failure}", pytrace=False)
+        _RUNS[path] = run
+    return _RUNS[path]
 
 
 @pytest.fixture(scope="session")

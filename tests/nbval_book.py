@@ -39,10 +39,14 @@ class BookRunFile(IPyNbFile):
             yield BookRunCell.from_parent(self, name=cell.name, cell_num=cell.cell_num, cell=cell.cell,
                                           options=cell.options)
 
-    def setup(self):
+    def book_run(self):
+        """The run of this notebook its cells are checked against: the book's."""
         from tests.conftest import book_run
 
-        self.run_cells = [c for c in book_run(self.path).cells if c.cell_type == "code"]
+        return book_run(self.path)
+
+    def setup(self):
+        self.run_cells = [c for c in self.book_run().cells if c.cell_type == "code"]
         self.setup_sanitize_files()
 
     def teardown(self):
