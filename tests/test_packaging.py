@@ -32,11 +32,13 @@ def _parse(requirement: str) -> tuple[str, str]:
 
 
 def locked(python: str = PYTHON) -> dict[str, str]:
-    """The lock of ``python``: each package's name and version, where its marker holds here."""
+    """The lock of ``python``: each package's name and version, where its marker holds for
+    that Python (on this platform)."""
     text = (ROOT / "requirements" / f"py{python}.txt").read_text()
+    that_python = {"python_version": python, "python_full_version": f"{python}.0"}
     pins = {}
     for name, version, marker in re.findall(r"^([A-Za-z0-9_.\-]+)==([^\s;\\]+)\s*(?:;([^\\\n]*))?", text, re.M):
-        if not marker.strip() or Marker(marker.strip()).evaluate():
+        if not marker.strip() or Marker(marker.strip()).evaluate(that_python):
             pins[_name(name)] = version
     return pins
 
