@@ -127,6 +127,13 @@ def built_book():
     return the_book()
 
 
+def until_parent_dies(command: list[str]) -> list[str]:
+    """``command`` run so that it gets SIGTERM when the test process that starts it dies
+    (util-linux's ``setpriv --pdeathsig``, where there is one): a test run that is killed
+    (a crashed worker, a CI timeout) then leaves no server behind."""
+    return ["setpriv", "--pdeathsig", "TERM", *command] if shutil.which("setpriv") else command
+
+
 def free_port() -> int:
     """A port on 127.0.0.1 that nothing listens on (for a server a test starts)."""
     with socket.socket() as s:

@@ -23,6 +23,7 @@ from __future__ import annotations
 import json
 import os
 import secrets
+import shutil
 import signal
 import subprocess
 import sys
@@ -38,7 +39,7 @@ from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
 from apbi_lite.book import COMMITTED_ENV, notebook_paths, strip_solutions
 from apbi_lite.widgets import METADATA_KEY
-from tests.conftest import free_port
+from tests.conftest import free_port, until_parent_dies
 
 pytestmark = pytest.mark.notebook
 
@@ -160,7 +161,7 @@ def lab(tmp_path_factory, browser):
     if os.geteuid() == 0:
         command.append("--allow-root")
     log = open(home / "server.log", "wb")
-    process = subprocess.Popen(command, cwd=folder, env=env, stdout=log, stderr=subprocess.STDOUT,
+    process = subprocess.Popen(until_parent_dies(command), cwd=folder, env=env, stdout=log, stderr=subprocess.STDOUT,
                                start_new_session=True)
     server = Lab(process, port, token, folder)
     try:
@@ -503,3 +504,23 @@ def explorer(follows):
     finally:
         lab_page.close_notebooks()
         lab.shut_down_kernels()
+
+
+def test_a_server_started_until_its_parent_dies_dies_when_the_test_process_is_killed():
+    """The lab's server is started so (conftest.until_parent_dies): a killed test run leaves none behind."""
+    if not shutil.which("setpriv"):
+        pytest.skip("no setpriv here (util-linux): the servers outlive a killed test run")
+    starter = ("import subprocess, sys, time\n"
+               f"server = subprocess.Popen({until_parent_dies(['sleep', '60'])!r}, start_new_session=True)\n"
+               "print(server.pid, flush=True)\ntime.sleep(60)\n")
+    parent = subprocess.Popen([sys.executable, "-c", starter], stdout=subprocess.PIPE, text=True)
+    assert parent.stdout is not None
+    server = psutil.Process(int(parent.stdout.readline()))
+    try:
+        parent.kill()
+        parent.wait(timeout=10)
+        psutil.wait_procs([server], timeout=10)
+        assert not server.is_running() or server.status() == psutil.STATUS_ZOMBIE
+    finally:
+        if server.is_running():
+            server.kill()

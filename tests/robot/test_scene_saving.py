@@ -17,7 +17,7 @@ import pytest
 from apbi_lite.book import COMMITTED_EXPLORER
 from apbi_lite.robot.scene import embed, notebook_html, strip_scenes
 from apbi_lite.widgets import METADATA_KEY, WIDGET_VIEW
-from tests.conftest import free_port
+from tests.conftest import free_port, until_parent_dies
 
 ROOT = Path(__file__).resolve().parents[2]
 NOTEBOOK = ROOT / "notebooks" / "07_arm_pour.ipynb"
@@ -79,10 +79,10 @@ def test_a_notebook_saved_through_the_configured_server_leaves_the_scene_out(ran
     port, token = free_port(), "test-token"
     env = {**os.environ, "JUPYTER_CONFIG_PATH": str(ROOT / "jupyter-config"), "JUPYTER_RUNTIME_DIR": str(tmp_path),
            "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
-    server = subprocess.Popen([sys.executable, "-m", "jupyter_server", "--allow-root", "--ServerApp.ip=127.0.0.1",
-                               f"--ServerApp.port={port}", "--ServerApp.port_retries=0",
-                               f"--IdentityProvider.token={token}", "--ServerApp.open_browser=False",
-                               f"--ServerApp.root_dir={tmp_path}"],
+    server = subprocess.Popen(until_parent_dies([sys.executable, "-m", "jupyter_server", "--allow-root",
+                                                 "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}",
+                                                 "--ServerApp.port_retries=0", f"--IdentityProvider.token={token}",
+                                                 "--ServerApp.open_browser=False", f"--ServerApp.root_dir={tmp_path}"]),
                               env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     url = f"http://127.0.0.1:{port}/api/contents/07_arm_pour.ipynb"
     headers = {"Authorization": f"token {token}", "Content-Type": "application/json"}
