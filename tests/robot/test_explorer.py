@@ -5,7 +5,9 @@ joint sliders teleoperate the arm; closing stops the viewer's server."""
 import base64
 import io
 import math
+from pathlib import Path
 
+import nbformat
 import numpy as np
 import pytest
 from PIL import Image
@@ -171,3 +173,16 @@ def test_what_notebook_07_tells_a_student_to_try(trajectory):
         assert "the glass tilted 60 deg: no water leaves (it spills from 78 deg)" in tried.status.value
     finally:
         tried.close()
+
+
+def test_notebook_07_leaves_its_explorer_open_after_run_all():
+    """Run All Cells runs every cell after the explorer's: none of them may close it, or open
+    another (which closes it). Its viewer's server dies with the kernel
+    (apbi_lite.robot.meshcat_server), so nothing needs closing for tidiness."""
+    path = Path(__file__).resolve().parents[2] / "notebooks" / "07_arm_pour.ipynb"
+    code = [c.source for c in nbformat.read(path, as_version=4).cells if c.cell_type == "code"]
+    opened = [i for i, source in enumerate(code) if "PourExplorer(" in source]
+    assert len(opened) == 1, "notebook 07 should open one explorer"
+    later = code[opened[0] + 1:]
+    assert not [s for s in later if ".close()" in s or "PourExplorer(" in s], \
+        "a cell after the explorer's closes it: Run All Cells leaves it closed"
