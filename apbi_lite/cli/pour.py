@@ -17,8 +17,9 @@ from apbi_lite.files import write_atomic
 from apbi_lite.robot.physics import simulate_pour
 from apbi_lite.robot.scene import pour_page
 from apbi_lite.robot.trajectory import plan_pour
+from apbi_lite.sampling import sample_bounds
 from apbi_lite.solver import METHODS, solve
-from apbi_lite.task import load_task, paper_task
+from apbi_lite.task import Task, load_task, paper_task
 
 DEFAULT_OUT = "pour.html"
 
@@ -44,6 +45,20 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     return p
 
 
+def check_within_sampling(task: Task) -> None:
+    """Refuse a task with a sensor interval past the sampling boundary (Definition 1):
+    no sample lies there, so the policy, and the pour, would stop at the boundary
+    silently. InputError naming the first such sensor and axis."""
+    sensors = [("main", task.main)] + [(f"observers[{i}]", o) for i, o in enumerate(task.observers)]
+    for name, sensor in sensors:
+        for axis, (low, high) in zip(task.axes, sample_bounds(task)):
+            lo, hi = sensor[axis]
+            if lo < low or hi > high:
+                raise InputError(f"{name}.{axis}", f"[{lo:g}, {hi:g}] mm reaches past the sampling boundary "
+                                 f"[{low:g}, {high:g}] mm (Definition 1): no sample lies there, so the pour "
+                                 "would be planned at the boundary")
+
+
 def pour_report(task_path: str | None, samples: int, seed: int, method: str, out: str | Path,
                 physics: bool = False) -> dict:
     """Solve, plan, optionally simulate, write the page atomically (only once everything
@@ -52,6 +67,7 @@ def pour_report(task_path: str | None, samples: int, seed: int, method: str, out
     if set(task.axes) != {"x", "y", "z"}:
         raise InputError("task", "the pour needs the axes x, y, z (the lip position); "
                                  f"this task has {', '.join(task.axes)}")
+    check_within_sampling(task)
     solution = solve(task, n_samples=samples, seed=seed, method=method)
     trajectory = plan_pour(solution.policy)
     simulated = simulate_pour(trajectory).to_dict() if physics else None

@@ -68,8 +68,9 @@ class Clearance:
 
 
 def robot_parts(link_world: dict[str, np.ndarray]) -> list[tuple[Shape, np.ndarray]]:
-    """Every <collision> shape with its world poses (n, 4, 4), from the links' world poses."""
-    return [(shape, link_world[shape.link] @ shape.origin) for shape in collision_shapes()]
+    """Every <collision> shape of the links given, with its world poses (n, 4, 4), from the
+    links' world poses (the held glass alone: ``{GLASS_LINK: poses}``)."""
+    return [(shape, link_world[shape.link] @ shape.origin) for shape in collision_shapes() if shape.link in link_world]
 
 
 def clearance(link_world: dict[str, np.ndarray], held: np.ndarray, lifted: np.ndarray,

@@ -133,7 +133,7 @@ def time_phase(q: np.ndarray, min_duration: float = 0.0, *, velocity_limits: np.
                                        gridpoints=np.linspace(0.0, 1.0, GRID_POINTS))
     trajectory = instance.compute_trajectory(0.0, 0.0)
     if trajectory is None:
-        raise RuntimeError("toppra finds no timing within the joint limits for this path")
+        raise RuntimeError("toppra's solver returns no timing for this path")
     t = np.linspace(0.0, trajectory.duration, CHECK_SAMPLES)
     overshoot = max(1.0, float(np.max(np.abs(trajectory(t, 1)) / velocity_limits)),
                     float(np.sqrt(np.max(np.abs(trajectory(t, 2)) / acceleration_limits))))

@@ -337,8 +337,11 @@ def time_waypoints(waypoints: Waypoints, q: np.ndarray, layout: Layout) -> Timed
         idx = [i for i, p in enumerate(phases) if p == phase]
         span = [idx[0] - 1, *idx]  # from where the previous phase left off
         poured = partial(poured_volume, fill=layout.fill) if phase == "tilt" else None
-        timed = time_phase(q[span], waypoints.durations.get(phase, 0.0), quantity=poured,
-                           rate=layout.pour_rate_ml_s * 1e-6)
+        try:
+            timed = time_phase(q[span], waypoints.durations.get(phase, 0.0), quantity=poured,
+                               rate=layout.pour_rate_ml_s * 1e-6)
+        except RuntimeError as exc:
+            raise RuntimeError(f"{exc} (the {phase} phase)") from None
         timings.append((phase, timed))
         count = max(1, math.ceil(timed.duration * SAMPLE_RATE))
         local = np.arange(count) * (timed.duration / count)  # evenly, at least SAMPLE_RATE, no sliver at the end
@@ -450,20 +453,50 @@ def _name(policy: dict[str, float]) -> str:
     return f"lip ({policy['x']:g}, {policy['y']:g}, {policy['z']:g}) mm"
 
 
+def glass_clearance(layout: Layout, waypoints: Waypoints) -> Clearance:
+    """The held glass alone at every waypoint, as planned (no IK): against the target
+    glass while held, and the table while lifted. A pour point in or on the table, or in
+    the target glass, is found here, before IK or timing could fail on it."""
+    poses = np.array([layout.glass_pose(c, t) for c, t in zip(waypoints.glass_centres, waypoints.tilts)])
+    held = np.array([p in HELD_PHASES for p in waypoints.phases])
+    lifted = np.array([p in LIFTED_PHASES for p in waypoints.phases])
+    return clearance({GLASS_LINK: poses}, held, lifted, layout.obstacles())
+
+
+def _refuse_collision(policy: dict[str, float], found: Clearance, phases: list[str], unit: str,
+                      times: np.ndarray | None = None) -> None:
+    """Raise :class:`CollisionError` naming the part and the obstacle if ``found`` (per
+    waypoint or timed sample) comes closer than ``MIN_CLEARANCE`` anywhere."""
+    if found.min_mm >= MIN_CLEARANCE * 1000:
+        return
+    worst = found.worst
+    when = f"at {times[worst]:.2f} s" if times is not None else f"at {unit} {worst}"
+    how = (f"comes within {found.min_mm:.1f} mm of" if found.min_mm >= 0
+           else f"cuts {-found.min_mm:.1f} mm into")
+    raise CollisionError(
+        "policy",
+        f"{_name(policy)}: the pour cannot be made collision-free: {when} ({phases[worst]}) the "
+        f"{found.part[worst]} {how} the {found.obstacle[worst]} (at least {MIN_CLEARANCE * 1000:.0f} mm "
+        f"clearance needed)",
+    )
+
+
 @on_one_torch_thread
 def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: int = 12,
               seed: int = 0) -> PourTrajectory:
     """Solve, time and check the whole pour for ``policy`` (lip position in mm, policy frame).
 
-    Raises :class:`UnreachablePoseError` if the pour pose itself, or any waypoint on every
+    Raises :class:`CollisionError` if the planned glass poses themselves (before any IK)
+    come closer than ``MIN_CLEARANCE`` to the table or the target glass, or the motion
+    does; :class:`UnreachablePoseError` if the pour pose itself, or any waypoint on every
     tracked start, has no in-limit solution within 1 mm and 1 degree, or if no track keeps
-    every joint step within 5 degrees; :class:`CollisionError` if the motion comes closer
-    than ``MIN_CLEARANCE`` to the table or the target glass. Each message names the pose
-    and what is in the way.
+    every joint step within 5 degrees. Each message names the pose and what is in the
+    way; a pour that cannot clear is reported as a collision, never as a timing failure.
     """
     policy = check_policy(policy)
     lip = layout.lip_target(policy)
     waypoints = plan_waypoints(layout, lip)
+    _refuse_collision(policy, glass_clearance(layout, waypoints), waypoints.phases, "waypoint")
     targets = flange_targets(layout, waypoints)
 
     pour_index = waypoints.phases.index("pour")
@@ -502,14 +535,7 @@ def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: in
 
     timed, link_world, water = _time_and_pour(policy, layout, waypoints, q)
     found = clearance(link_world, timed.held, timed.lifted, layout.obstacles())
-    if found.min_mm < MIN_CLEARANCE * 1000:
-        worst = found.worst
-        raise CollisionError(
-            "policy",
-            f"{_name(policy)}: the pour cannot be made collision-free: at {timed.times[worst]:.2f} s "
-            f"({timed.phases[worst]}) the {found.part[worst]} comes within {found.min_mm:.1f} mm of the "
-            f"{found.obstacle[worst]} (at least {MIN_CLEARANCE * 1000:.0f} mm needed)",
-        )
+    _refuse_collision(policy, found, timed.phases, "sample", timed.times)
     return PourTrajectory(
         policy=policy, layout=layout, waypoints=waypoints, q=q, position_error=position, rotation_error=rotation,
         timed=timed, link_world=link_world, clearance=found, water=water,
@@ -518,11 +544,19 @@ def plan_pour(policy: dict[str, float], layout: Layout = Layout(), *, starts: in
 
 
 def _time_and_pour(policy: dict[str, float], layout: Layout, waypoints: Waypoints, q: np.ndarray):
-    """Time the joint path, place every link at every sample, and run the water model."""
+    """Time the joint path, place every link at every sample, and run the water model.
+    Where toppra finds no timing, the waypoints are checked for clearance first: an arm
+    that cannot clear is a collision (named), not a timing failure."""
     try:
         timed = time_waypoints(waypoints, q, layout)
     except RuntimeError as exc:
-        raise UnreachablePoseError("policy", f"{_name(policy)}: {exc}") from None
+        held = np.array([p in HELD_PHASES for p in waypoints.phases])
+        lifted = np.array([p in LIFTED_PHASES for p in waypoints.phases])
+        found = clearance(link_poses(q, waypoints.closures), held, lifted, layout.obstacles())
+        _refuse_collision(policy, found, waypoints.phases, "waypoint")
+        raise UnreachablePoseError(
+            "policy", f"{_name(policy)}: {exc}, though every waypoint is within the joint limits and at least "
+                      f"{found.min_mm:.1f} mm clear of the table and the target glass") from None
     link_world = link_poses(timed.q, timed.closures)
     glass = link_world[GLASS_LINK]
     lips = layout.lip_of(glass)

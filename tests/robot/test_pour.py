@@ -386,3 +386,33 @@ def test_the_figures_are_titled_and_labelled_with_units(pour):
         assert all(ax.get_title() for ax in tolerance.axes[:1]) and "(mm)" in tolerance.axes[0].get_xlabel()
     finally:
         plt.close("all")
+
+
+@pytest.mark.parametrize("z", [-200.0, -300.0])
+def test_a_pour_point_on_or_in_the_table_names_the_table_not_the_timing(z):
+    """The lip on the table top (z = -200 mm: the rim is 200 mm up) or below it: the held
+    glass as planned meets the table, found before IK or timing can fail on it."""
+    with pytest.raises(CollisionError) as caught:
+        plan_pour({"x": 37.0, "y": 42.0, "z": z})
+    message = str(caught.value)
+    assert "\n" not in message and "held glass" in message and "the table" in message
+    assert "toppra" not in message and "timing" not in message
+
+
+def test_when_toppra_finds_no_timing_a_blocked_arm_is_named_and_a_clear_one_is_not_called_a_limit(pour, monkeypatch):
+    from apbi_lite.robot import trajectory
+
+    def fails(*args):
+        raise RuntimeError("toppra's solver returns no timing for this path (the tilt phase)")
+
+    monkeypatch.setattr(trajectory, "time_waypoints", fails)
+    raised = Layout(table_height=0.0)  # 50 mm higher: the arm's lowest link (32 mm clear today) cuts into it
+    with pytest.raises(CollisionError) as caught:
+        trajectory._time_and_pour(pour.policy, raised, pour.waypoints, pour.q)
+    assert "cuts" in str(caught.value) and "mm into the table" in str(caught.value)
+    with pytest.raises(UnreachablePoseError) as caught:
+        trajectory._time_and_pour(pour.policy, pour.layout, pour.waypoints, pour.q)
+    message = str(caught.value)
+    assert "returns no timing for this path (the tilt phase)" in message
+    assert "finds no timing within the joint limits" not in message
+    assert "every waypoint is within the joint limits and at least" in message

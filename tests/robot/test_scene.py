@@ -270,3 +270,23 @@ def test_the_page_shows_the_arm_and_animates_offline_in_chromium(page, browser):
     changed = lambda a, b: float(np.mean(np.abs(a - b).max(axis=2) > 30))  # noqa: E731
     assert changed(early, later) > 0.005  # it animates
     assert changed(with_arm, without_arm) > 0.02  # what is drawn is the arm
+
+
+@pytest.mark.parametrize("sensor", ["main", "observers"])
+def test_a_sensor_past_the_sampling_boundary_is_refused_in_one_line(tmp_path, capsys, sensor):
+    """Table 1's y range is 0-300 mm but the samples stop at 150 (Definition 1): a sensor
+    seen at y 200-220 cannot be followed, and the pour says so instead of planning at 150."""
+    from apbi_lite import cli
+
+    near = {"x": [35, 44], "y": [40, 44], "z": [36, 42]}
+    far = {**near, "y": [140, 220]}
+    task = {"range": {"x": [0, 150], "y": [0, 300], "z": [0, 150]}, "main": far if sensor == "main" else near,
+            "observers": [near, far] if sensor == "observers" else [near, near]}
+    path = tmp_path / "far.json"
+    path.write_text(json.dumps(task))
+    assert cli.main(["pour", str(path), "--out", str(tmp_path / "p.html")]) == 2
+    err = capsys.readouterr().err.strip()
+    name = "main.y" if sensor == "main" else "observers[1].y"
+    assert len(err.splitlines()) == 1 and name in err
+    assert "[140, 220] mm reaches past the sampling boundary [0, 150]" in err
+    assert not (tmp_path / "p.html").exists()
