@@ -4,11 +4,17 @@ phases join with no velocity jump. A phase may also carry a quantity that change
 its path (the tilt's poured volume) whose rate is bounded: its exact derivative along the
 path, sampled between toppra's grid points, bounds the path speed (:class:`RateLimit`).
 
-The limits (rad/s, rad/s^2) are this project's conservative choice, not Barrett's: the
-WAM manual's tables give positions, not rates. ``VELOCITY_LIMITS`` is half the 2.0 rad/s
-the shipped URDF's ``<limit velocity>`` states for every joint (1.0 rad/s for joints 1-4,
-1.5 rad/s for the lighter wrist joints 5-7); ``ACCELERATION_LIMITS`` is 2.0 rad/s^2 for
-joints 1-4 and 4.0 rad/s^2 for 5-7. toppra meets them on its grid; between grid points a
+The limits (rad/s, rad/s^2) are this project's **assumption**, not Barrett's figures, and
+not shown to be conservative. What public sources say: the WAM User Manual's tables give
+joint ranges, not rates; jhu-lcsr/barrett_model's ``models/components.urdf.xacro``
+(commit 7944e13, the kinematics the shipped URDF follows) states ``<limit velocity="2.0">``
+for all seven joints, a simulation model's value; the older RE2 joint macros left
+commented out in the same file state 0.50 rad/s for the elbow and 0.20 rad/s for the
+wrist; no public source found gives accelerations. ``VELOCITY_LIMITS`` takes 1.0 rad/s
+for joints 1-4 and 1.5 rad/s for the wrist joints 5-7 (half and three quarters of that
+2.0); ``ACCELERATION_LIMITS`` 2.0 rad/s^2 for joints 1-4 and 4.0 rad/s^2 for 5-7. A
+real WAM's limits would retime the pour, and with it the flow over the lip.
+toppra meets them on its grid; between grid points a
 path can overshoot by a few per cent, so each phase is then slowed uniformly (time
 scaled) until its sampled velocity and acceleration are within the limits.
 
@@ -24,6 +30,12 @@ import numpy as np
 
 VELOCITY_LIMITS = np.array([1.0, 1.0, 1.0, 1.0, 1.5, 1.5, 1.5])  # rad/s
 ACCELERATION_LIMITS = np.array([2.0, 2.0, 2.0, 2.0, 4.0, 4.0, 4.0])  # rad/s^2
+#: The public joint-rate figures found (rad/s), none of them Barrett's own: where each is stated.
+PUBLISHED_VELOCITIES = (
+    ("jhu-lcsr/barrett_model models/components.urdf.xacro (7944e13), every joint", 2.0),
+    ("the same file's commented-out RE2 macros, the elbow (joint 4)", 0.50),
+    ("the same file's commented-out RE2 macros, the wrist", 0.20),
+)
 VELOCITY_LIMITS.setflags(write=False)
 ACCELERATION_LIMITS.setflags(write=False)
 GRID_POINTS = 400  # toppra's grid along each phase's path

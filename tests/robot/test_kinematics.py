@@ -141,3 +141,20 @@ def test_bad_input_names_the_field(call, field):
     with pytest.raises(InputError) as caught:
         call()
     assert caught.value.field == field
+
+
+def test_the_shipped_urdf_states_the_published_velocity_and_the_assumed_limits_stay_under_it():
+    """The URDF follows jhu-lcsr/barrett_model, which states 2.0 rad/s for every joint
+    (apbi_lite.robot.timing.PUBLISHED_VELOCITIES); the timing's limits are the project's
+    assumption below it."""
+    import xml.etree.ElementTree as ET
+
+    from apbi_lite.robot.model import urdf_text
+    from apbi_lite.robot.timing import PUBLISHED_VELOCITIES, VELOCITY_LIMITS
+
+    root = ET.fromstring(urdf_text())
+    stated = [float(j.find("limit").get("velocity")) for j in root.iter("joint")
+              if j.get("type") == "revolute" and j.get("name", "").startswith("wam_")]
+    every_joint = PUBLISHED_VELOCITIES[0][1]
+    assert stated == [every_joint] * 7
+    assert np.all(VELOCITY_LIMITS < every_joint)
