@@ -214,7 +214,8 @@ LESSONS: dict[str, Lesson] = {
             "Explain the damped least-squares IK step, and the null-space term that spends the redundant joint.",
             "Describe what makes a pour executable: timing within joint limits (toppra), clearance (FCL), "
             "tilting about the lip.",
-            "Explain the water model (spill tilt, weir flow, ballistic landing) and its verdict.",
+            "Explain the water model (spill tilt, a reservoir draining over a weir of the mouth's shape, a sheet "
+            "landed ballistically) and its verdict, and why a quasi-static model is wrong in time.",
             "Read the tolerance map: how much error the pour forgives, and where a physics engine disagrees.",
         ),
         prerequisites=(
@@ -224,13 +225,15 @@ LESSONS: dict[str, Lesson] = {
         ),
         minutes=90,
         discussion=(
-            "For the seed-0 policies the two verdicts agree (all of the water, 149-150 of 150 spheres), but 50 mm "
-            "to the side the ballistic stream lands none and MuJoCo's spheres 38%: which would you trust "
-            "near the rim, and what experiment would settle it?",
-            "The target glass stands where the demonstrator's stream lands, 29 mm along the pour from the lip: "
+            "For the seed-0 policies the two verdicts agree (all of the water, 147-150 of 150 spheres), but 40 mm "
+            "away from the robot the ballistic sheet lands 18.2% and MuJoCo's spheres 90.7%: which would you "
+            "trust near the rim, and what experiment would settle it?",
+            "The target glass stands where the demonstrator's stream lands, 22 mm along the pour from the lip: "
             "what would placing it under the lip instead do to the verdicts?",
-            "For seed 0 the sample count moves the policy by 4.3 mm, while a glass 30% full instead of 25% lands "
-            "only 84.3% of its water: what should goal-directed imitation be judged on?",
+            "The pour forgives 18.5 mm in every direction, and 99.5% of the 20-sample picks pour in: do APBI's "
+            "millimetres matter for this glass, and what should goal-directed imitation be judged on?",
+            "A quasi-static water model lets the water above the lip go the moment the tilt brings it there; the "
+            "reservoir stores it and lands 100% from a glass 40% full. How would you test which is right?",
             "The frame of the pouring position is the project's reading: how would another convention change "
             "the verdicts?",
         ),

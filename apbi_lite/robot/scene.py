@@ -292,7 +292,7 @@ def draw_scene(vis: meshcat.Visualizer, trajectory: PourTrajectory, task: Task) 
     _add_policy_frame(scene, task, origin, layout.lip_target(trajectory.policy))
     _add_stream(scene)
     _set_camera(vis, scene, np.array([0.45, 0.0, layout.table_height + 0.2]))
-    missed_at = trajectory.water.landing[~trajectory.water.inside & (trajectory.water.poured > 0)]
+    missed_at = trajectory.water.landing[(trajectory.water.inside < 1.0) & (trajectory.water.poured > 0)]
     if len(missed_at):
         scene["puddle"].set_transform(_translation([*missed_at.mean(axis=0)[:2], layout.table_height + 0.001]))
     pose_arm(scene, {link: poses[0] for link, poses in trajectory.link_world.items()})
@@ -345,14 +345,14 @@ def pour_animation(trajectory: PourTrajectory) -> meshcat.animation.Animation:
     layout, timed, water = trajectory.layout, trajectory.timed, trajectory.water
     poses = trajectory.link_world
     glass = np.where(timed.held[:, None, None], poses[GLASS_LINK], standing_pose(layout, layout.source))
-    missed = np.cumsum(np.where(water.inside, 0.0, water.poured))
+    missed = np.cumsum((1.0 - water.inside) * water.poured)
     any_missed = bool(missed[-1] > 0)
     frames = key_samples(timed.times)
     following = np.r_[frames[1:], frames[-1]]
     running = np.array([water.flow[i:j + 1].max() > 0 for i, j in zip(frames, following)])
     drops: list[np.ndarray | None] = [
         stream_points(water.lips[i], water.velocity[i],
-                      layout.rim_height if water.inside[i] else layout.table_height, DROPS) if run else None
+                      layout.rim_height if water.inside[i] >= 0.5 else layout.table_height, DROPS) if run else None
         for i, run in zip(frames, running)]
     held_drops = _hold_nearest(drops)
 

@@ -16,7 +16,7 @@ import numpy as np
 from apbi_lite.results import wilson_interval
 from apbi_lite.robot.model import GLASS_LINK
 from apbi_lite.robot.trajectory import POLICY_AXES, PourTrajectory
-from apbi_lite.robot.water import LANDS_IN, inside_opening, pour_water, rim_crossings
+from apbi_lite.robot.water import LANDS_IN, pour_water, rim_crossings, sheet_inside
 
 
 def shifted_shares(trajectory: PourTrajectory, offsets_mm: np.ndarray, speed_scale: float = 1.0) -> np.ndarray:
@@ -25,13 +25,13 @@ def shifted_shares(trajectory: PourTrajectory, offsets_mm: np.ndarray, speed_sca
     water, layout = trajectory.water, trajectory.layout
     running = water.poured > 0
     weights = water.poured[running] / water.poured_volume
-    lips = water.lips[running]
+    lips, width = water.lips[running], water.width[running]
     velocity = water.velocity[running] * speed_scale
     offsets = np.atleast_2d(np.asarray(offsets_mm, dtype=float)) / 1000.0
     shares = np.empty(len(offsets))
     for k, offset in enumerate(offsets):
         landing = rim_crossings(lips + offset, velocity, layout.rim_height)
-        shares[k] = weights[inside_opening(landing, layout.target)].sum()
+        shares[k] = weights @ sheet_inside(landing, width, layout.target)
     return shares
 
 

@@ -13,11 +13,10 @@ The convention (section 5.1 leaves it open; this is the one drawn in the scene):
   target glass's rim. The demonstration is taken to be a pour that went in: the target
   glass stands where the demonstrator's stream lands (``Layout.target_in_policy``). A
   lip at the middle of the main sensor's ranges (Table 1: 39.5, 42, 39 mm), pouring at
-  ``Layout.pour_rate_ml_s``, throws its stream ``Layout.throw`` (29 mm) along the pour
+  ``Layout.pour_rate_ml_s``, throws its stream ``Layout.throw`` (22 mm) along the pour
   before it falls through the rim's plane, so the target's axis stands at policy
-  (10.9, 42) mm. (The paper names the sensors' frame but not where the glasses stand in
-  it. This project's earlier reading put the axis at (40, 40) mm, about under the
-  demonstrator's lip, so that the stream fell only 8.4 mm inside the opening's edge.)
+  (17.5, 42) mm. (The paper names the sensors' frame but not where the glasses stand in
+  it.)
 - The hand grasps the glass from the side, approaching along world +y, and pours by
   turning the glass about an axis parallel to the approach **through the lip**, so that
   the lip stays at the policy point while the water runs, leading toward
@@ -67,7 +66,6 @@ from apbi_lite.robot.model import (
 )
 from apbi_lite.robot.timing import ACCELERATION_LIMITS, VELOCITY_LIMITS, TimedPhase, time_phase
 from apbi_lite.robot.water import (
-    GRAVITY,
     Outcome,
     PourWater,
     fall_time,
@@ -78,6 +76,7 @@ from apbi_lite.robot.water import (
     spill_tilt,
     tilt_of,
     water_held,
+    weir_speed,
 )
 from apbi_lite.task import paper_task
 
@@ -141,11 +140,14 @@ class Layout:
     @property
     def throw(self) -> float:
         """How far (m) the stream carries along the pour from a lip at the demonstration's
-        height to the rim's plane: the exit speed of the pour rate's head (weir, then
-        Torricelli) times the fall time. The demonstration is Table 1's main sensor's,
-        whatever task a policy is solved for: the frame is the scene's, not the task's."""
-        head = head_for_flow(self.pour_rate_ml_s * 1e-6)
-        return float(np.sqrt(2 * GRAVITY * head) * fall_time(demonstration()[2] / 1000.0, 0.0))
+        height to the rim's plane: the weir's flux-weighted exit speed at the head that
+        passes the pour rate, for a glass of the layout's fill at its spill tilt (the
+        project's reading of the demonstrator's steady pour), times the fall time. The
+        demonstration is Table 1's main sensor's, whatever task a policy is solved for:
+        the frame is the scene's, not the task's."""
+        tilt = spill_tilt(self.fill)
+        head = head_for_flow(self.pour_rate_ml_s * 1e-6, tilt)
+        return float(weir_speed(head, tilt) * fall_time(demonstration()[2] / 1000.0, 0.0))
 
     def target_in_policy(self) -> np.ndarray:
         """The target glass's axis (x, y, mm) in the policy frame: where the demonstrator's

@@ -1,25 +1,30 @@
-"""Where the poured water goes: the water leaves the source glass as the tilt brings its
-surface to the lip, and falls under gravity. The project's model (section 5.1 says only
-that the arm pours), kept simple enough to check by hand:
+"""Where the poured water goes: the water above the lip drains over it as a weir, and
+falls under gravity. The project's model (section 5.1 says only that the arm pours);
+every modelling choice below is the project's, kept simple enough to check by hand:
 
-- **How much leaves.** The water left in a glass tilted by theta (its axis theta from
-  vertical) is at most the volume below the horizontal plane through the lip (the lowest
-  rim point): :func:`volume_below_lip`, a closed form (the cylinder cut by that plane;
-  past tan theta = H / 2r the plane cuts the bottom and the water is a cylindrical
-  wedge). A glass filled to ``fill`` of its height starts to spill at
-  :func:`spill_tilt`. The tilt is slow next to how fast a few millimetres of head drain
-  over a lip (tens of milliseconds), so the model is quasi-static: water above the lip
-  leaves as fast as the tilt brings it there, Q = -dV/dt; none leaves while the tilt
-  holds still or goes back.
-- **How fast it leaves.** The flow Q over the lip is a weir's, Q = (2/3) C_d b sqrt(2 g)
-  h^(3/2) (``DISCHARGE_COEFFICIENT`` 0.6, lip width b = ``LIP_WIDTH``); solved for the
-  head h above the lip, the exit speed is Torricelli's, v = sqrt(2 g h).
-- **Which way.** Along the glass axis out of the mouth when that points down; when it
-  points up (a glass tilted less than 90 degrees), horizontally, as water leaves a
-  weir's crest.
-- **Where it lands.** Ballistically, no drag: where it falls through the target rim's
-  plane, inside if within the opening (inner radius) of the target's axis; otherwise on
-  to the table. The verdict is the share of the poured volume that lands inside.
+- **How much the glass holds.** Below the horizontal plane ``head`` above the lip (the
+  lowest rim point), a glass whose axis is theta from vertical holds
+  :func:`volume_below_plane` (a closed form: the cylinder cut by that plane and by its
+  own bottom and rim); at ``head`` 0 that is :func:`volume_below_lip`. A glass filled to
+  ``fill`` of its height starts to spill at :func:`spill_tilt`.
+- **How fast it leaves: a finite-surface reservoir.** The water W in the glass stands at
+  the head h above the lip where the glass holds it, W = volume_below_plane(theta, h),
+  and drains through the mouth as a weir, dW/dt = -Q(h, theta), integrated over the pour's
+  samples (:func:`drain`). The weir's section is the mouth seen edge-on: an ellipse of
+  half-width r across the pour and half-height b = r sin(theta), so the crest's width at
+  height z above the lip is w(z) = 2 r sqrt(z/b (2 - z/b)) and
+  Q = C_d int_0^h sqrt(2 g (h - z)) w(z) dz (:func:`weir_flow`; about h^2 for a head small
+  next to b, not the rectangular weir's h^1.5).
+- **At what speed.** The flux-weighted mean of sqrt(2 g (h - z)) over the crest
+  (:func:`weir_speed`; 32/(15 pi) = 0.68 of the lowest streamline's sqrt(2 g h) for a small
+  head), along the glass axis when that points down, else horizontally out of the lip.
+- **Where it lands.** The stream is a sheet as wide as the crest at the surface, w(h),
+  across the pour (world y, the glass's turning axis), its water spread evenly across
+  that width (a simplification: the flux is larger mid-crest); each point falls
+  ballistically, no drag and no surface tension (which pulls a real sheet into a rope).
+  The share of the sheet that crosses the target rim's plane inside the opening
+  (:func:`sheet_inside`) is that sample's water landing inside; the verdict is the share
+  of the poured volume.
 
 Positions are metres in the world (base-plate) frame, z up.
 """
@@ -37,7 +42,26 @@ GRAVITY = 9.81  # m/s^2
 INNER_RADIUS = GLASS_RADIUS - GLASS_WALL
 INNER_HEIGHT = GLASS_HEIGHT - GLASS_WALL
 DISCHARGE_COEFFICIENT = 0.6  # a sharp-crested weir's
-LIP_WIDTH = INNER_RADIUS  # m: the width of rim the water crosses
+#: The weir's integrals across the crest, tabulated once in the dimensionless head
+#: eta = h / b: F_p(eta) = int_0^min(eta, 2) (eta - s)^p sqrt(s (2 - s)) ds for p = 1/2
+#: (the flow) and p = 1 (the flow times the speed), so that for any tilt
+#: int_0^h (h - z)^p w(z) dz = 2 r b^(p + 1) F_p(h / b).
+_ETA = np.geomspace(1e-9, 1e4, 1200)
+
+
+def _tabulate(power: float) -> np.ndarray:
+    nodes, weights = np.polynomial.legendre.leggauss(200)
+    t = (nodes + 1.0) / 2.0  # s = m t^2 on [0, m]: the sqrt at s = 0 is removed
+    m = np.minimum(_ETA, 2.0)[:, None]
+    s = m * t**2
+    integrand = (np.maximum(_ETA[:, None] - s, 0.0)) ** power * np.sqrt(s * (2.0 - s)) * 2.0 * m * t
+    return np.log((integrand @ weights) / 2.0)
+
+
+_LOG_F = {0.5: _tabulate(0.5), 1.0: _tabulate(1.0)}
+
+#: The heads (m) the reservoir's head is interpolated between: dense near the lip
+HEADS = 0.03 * np.linspace(0.0, 1.0, 121) ** 2
 LANDS_IN = 0.9  # the share of the poured volume that must land inside for "lands in the glass"
 
 
@@ -46,23 +70,39 @@ def full_volume() -> float:
     return math.pi * INNER_RADIUS**2 * INNER_HEIGHT
 
 
-def volume_below_lip(tilt: np.ndarray | float) -> np.ndarray:
-    """Volume (m^3) inside the glass below the horizontal plane through the lip, for a
-    glass whose axis is ``tilt`` rad from vertical (0: the whole glass; from 90 degrees: 0).
+def volume_below_plane(tilt: np.ndarray | float, head: np.ndarray | float = 0.0) -> np.ndarray:
+    """Volume (m^3) inside the glass below the horizontal plane ``head`` m (>= 0) above the
+    lip, for a glass whose axis is ``tilt`` rad from vertical (broadcast together).
 
     Across the glass, at a distance u from the axis toward the lip, the plane stands at
-    a(u) = H - (r - u) tan(theta) above the bottom; the volume is the integral of a(u)
-    over the part of the disc where a(u) > 0, in closed form."""
+    a(u) = base + head / |cos theta| - (r - u) |tan theta| along the axis, measured from
+    the bottom (base = H) below 90 degrees, from the mouth (base = 0) past it; the
+    volume is the integral of the chord 2 sqrt(r^2 - u^2) times a(u) clipped to [0, H],
+    in closed form."""
     theta = np.abs(np.asarray(tilt, dtype=float))
+    head = np.asarray(head, dtype=float)
     r, height = INNER_RADIUS, INNER_HEIGHT
-    k = np.tan(np.clip(theta, 0.0, math.pi / 2 - 1e-9))
-    u0 = np.maximum(-r, r - height / np.maximum(k, 1e-12))
+    cos = np.where(np.abs(np.cos(theta)) < 1e-9, 1e-9, np.abs(np.cos(theta)))
+    k = np.sin(theta) / cos
+    top = np.where(theta <= math.pi / 2, height, 0.0) + head / cos  # a(r): the plane at the lip
+    # a(u) = top - (r - u) k; zero at u0, the rim height H at u1
+    u0 = np.clip(r - top / np.maximum(k, 1e-12), -r, r)
+    u1 = np.clip(r - (top - height) / np.maximum(k, 1e-12), -r, r)
 
-    def strip(u):  # the integral of 2 sqrt(r^2 - u^2) du
+    def chord(u):  # the integral of 2 sqrt(r^2 - u^2) du
         return u * np.sqrt(np.maximum(r * r - u * u, 0.0)) + r * r * np.arcsin(np.clip(u / r, -1.0, 1.0))
 
-    volume = (height - r * k) * (strip(r) - strip(u0)) + k * (2.0 / 3.0) * np.maximum(r * r - u0 * u0, 0.0) ** 1.5
-    return np.where(theta >= math.pi / 2, 0.0, np.maximum(volume, 0.0))
+    def moment(u):  # the integral of 2 u sqrt(r^2 - u^2) du
+        return -(2.0 / 3.0) * np.maximum(r * r - u * u, 0.0) ** 1.5
+
+    sloped = (top - r * k) * (chord(u1) - chord(u0)) + k * (moment(u1) - moment(u0))
+    return np.maximum(sloped + height * (chord(r) - chord(u1)), 0.0)
+
+
+def volume_below_lip(tilt: np.ndarray | float) -> np.ndarray:
+    """Volume (m^3) inside the glass below the horizontal plane through the lip, for a
+    glass whose axis is ``tilt`` rad from vertical (0: the whole glass; from 90 degrees: 0)."""
+    return volume_below_plane(tilt, 0.0)
 
 
 def spill_tilt(fill: float) -> float:
@@ -88,11 +128,66 @@ def water_held(tilt: np.ndarray, fill: float) -> np.ndarray:
     return np.minimum(volume_below_lip(tilt), fill * full_volume())
 
 
-def head_for_flow(flow: np.ndarray | float) -> np.ndarray:
-    """The head (m) above the lip that a weir of width ``LIP_WIDTH`` needs to pass
-    ``flow`` (m^3/s)."""
-    weir = (2.0 / 3.0) * DISCHARGE_COEFFICIENT * LIP_WIDTH * math.sqrt(2 * GRAVITY)
-    return (np.maximum(np.asarray(flow, dtype=float), 0.0) / weir) ** (2.0 / 3.0)
+def crest_width(head: np.ndarray | float, tilt: np.ndarray | float) -> np.ndarray:
+    """The width (m) of the mouth's section ``head`` m above the lip, for a glass tilted
+    ``tilt`` rad: the mouth seen along the pour is an ellipse of half-width r and
+    half-height b = r sin(tilt)."""
+    b = INNER_RADIUS * np.maximum(np.abs(np.sin(np.asarray(tilt, dtype=float))), 1e-9)
+    z = np.clip(np.asarray(head, dtype=float) / b, 0.0, 2.0)
+    return 2.0 * INNER_RADIUS * np.sqrt(z * (2.0 - z))
+
+
+def _crest(head: np.ndarray | float, tilt: np.ndarray | float, power: float) -> np.ndarray:
+    """int_0^h (h - z)^power w(z) dz (the kernel of the weir's flow and speed), from the table ``_LOG_F``."""
+    b = INNER_RADIUS * np.maximum(np.abs(np.sin(np.asarray(tilt, dtype=float))), 1e-9)
+    eta = np.maximum(np.asarray(head, dtype=float), 0.0) / b
+    table = np.exp(np.interp(np.log(np.maximum(eta, _ETA[0])), np.log(_ETA), _LOG_F[power]))
+    return np.where(eta > 0.0, 2.0 * INNER_RADIUS * b ** (power + 1.0) * table, 0.0)
+
+
+def weir_flow(head: np.ndarray | float, tilt: np.ndarray | float) -> np.ndarray:
+    """The flow (m^3/s) over the lip for a surface ``head`` m above it, the glass tilted
+    ``tilt`` rad: Q = C_d sqrt(2 g) int_0^h sqrt(h - z) w(z) dz."""
+    return DISCHARGE_COEFFICIENT * math.sqrt(2 * GRAVITY) * _crest(head, tilt, 0.5)
+
+
+def weir_speed(head: np.ndarray | float, tilt: np.ndarray | float) -> np.ndarray:
+    """The flux-weighted mean exit speed (m/s) across the crest: sqrt(2 g (h - z))
+    weighted by the flow through each height z."""
+    flux = _crest(head, tilt, 0.5)
+    return math.sqrt(2 * GRAVITY) * _crest(head, tilt, 1.0) / np.maximum(flux, 1e-300)
+
+
+def head_for_flow(flow: np.ndarray | float, tilt: np.ndarray | float) -> np.ndarray:
+    """The head (m, up to 0.1) above the lip at which the weir passes ``flow`` (m^3/s) for
+    a glass tilted ``tilt`` rad (bisection: the flow rises with the head)."""
+    flow, tilt = np.broadcast_arrays(np.asarray(flow, dtype=float), np.asarray(tilt, dtype=float))
+    low, high = np.zeros(flow.shape), np.full(flow.shape, 0.1)
+    for _ in range(60):
+        mid = 0.5 * (low + high)
+        below = weir_flow(mid, tilt) < flow
+        low, high = np.where(below, mid, low), np.where(below, high, mid)
+    return 0.5 * (low + high)
+
+
+def drain(times: np.ndarray, tilt: np.ndarray, water: float) -> tuple[np.ndarray, np.ndarray]:
+    """The reservoir over a pour sampled at ``times`` (s) with the glass at ``tilt`` (rad):
+    from ``water`` m^3, each sample's water W stands at the head h where
+    volume_below_plane(tilt, h) = W (interpolated on ``HEADS``), and drains at
+    weir_flow(h) until the next sample (never below what the glass holds under the lip).
+    Returns the water in the glass at each sample (n,) and the head (m) that drains it
+    until the next (n,)."""
+    tilt = np.asarray(tilt, dtype=float)
+    held = volume_below_plane(tilt[:, None], HEADS)  # (n, heads), rising with the head
+    flows = weir_flow(np.broadcast_to(HEADS, held.shape), tilt[:, None])
+    steps = np.r_[np.diff(times), 0.0]
+    left, heads = np.empty(len(times)), np.zeros(len(times))
+    for i in range(len(times)):
+        left[i] = water
+        if water > held[i, 0]:
+            heads[i] = np.interp(water, held[i], HEADS)
+            water = max(held[i, 0], water - float(np.interp(heads[i], HEADS, flows[i])) * steps[i])
+    return left, heads
 
 
 def exit_direction(glass_axis: np.ndarray) -> np.ndarray:
@@ -123,6 +218,20 @@ def inside_opening(landing: np.ndarray, target: tuple[float, float]) -> np.ndarr
     return np.hypot(landing[..., 0] - target[0], landing[..., 1] - target[1]) < INNER_RADIUS
 
 
+def sheet_inside(landing: np.ndarray, width: np.ndarray, target: tuple[float, float]) -> np.ndarray:
+    """The share (...) of sheets crossing the target rim's plane at ``landing`` (..., >= 2),
+    each ``width`` m wide along world y with its water spread evenly, that is inside the
+    opening: the length of the sheet's line within the opening's circle over its width (a
+    sheet of no width: 1 or 0, as :func:`inside_opening`)."""
+    landing = np.asarray(landing, dtype=float)
+    dx, dy = landing[..., 0] - target[0], landing[..., 1] - target[1]
+    half_chord = np.sqrt(np.maximum(INNER_RADIUS**2 - dx * dx, 0.0))
+    half = np.asarray(width, dtype=float) / 2.0
+    overlap = np.clip(np.minimum(dy + half, half_chord) - np.maximum(dy - half, -half_chord), 0.0, None)
+    point = (np.hypot(dx, dy) < INNER_RADIUS).astype(float)
+    return np.where(half > 1e-9, overlap / np.maximum(2.0 * half, 1e-12), point)
+
+
 def stream_points(lip: np.ndarray, velocity: np.ndarray, floor: float, count: int = 12) -> np.ndarray:
     """(count, 3) points along one stream from ``lip`` down to the height ``floor``, evenly in time."""
     t = np.linspace(0.0, float(fall_time(lip[2] - floor, velocity[2])), count)[:, None]
@@ -132,17 +241,20 @@ def stream_points(lip: np.ndarray, velocity: np.ndarray, floor: float, count: in
 @dataclass(frozen=True)
 class PourWater:
     """The water over a pour's n time samples (s): what is left in the source glass (m^3),
-    the flow over the lip (m^3/s), the exit speed (m/s) and velocity, where each moment's
-    water crosses the target rim's plane, and whether that is inside the opening."""
+    the head above the lip (m), the flow over it (m^3/s), the exit speed (m/s) and
+    velocity, the sheet's width (m), where each moment's water crosses the target rim's
+    plane (the sheet's middle), and the share of it inside the opening."""
 
     times: np.ndarray
     remaining: np.ndarray
+    head: np.ndarray
     flow: np.ndarray
     speed: np.ndarray
     velocity: np.ndarray  # (n, 3)
     lips: np.ndarray  # (n, 3)
     landing: np.ndarray  # (n, 3)
-    inside: np.ndarray  # (n,) bool
+    width: np.ndarray  # (n,) m
+    inside: np.ndarray  # (n,) the share of each sample's sheet inside the opening
     poured: np.ndarray  # (n,) m^3 leaving during each sample's interval
     target: tuple[float, float]
 
@@ -160,12 +272,12 @@ class PourWater:
     def landed_share(self) -> float:
         """The share of the poured volume that lands inside the target's opening."""
         total = self.poured_volume
-        return float(self.poured[self.inside].sum() / total) if total > 0 else 0.0
+        return float(self.poured @ self.inside / total) if total > 0 else 0.0
 
     @property
     def in_target(self) -> np.ndarray:
         """Volume (m^3) in the target glass after each sample."""
-        return np.cumsum(np.where(self.inside, self.poured, 0.0))
+        return np.cumsum(self.inside * self.poured)
 
     def mean_landing(self) -> np.ndarray:
         """The poured volume's mean landing point (x, y) on the rim plane."""
@@ -181,15 +293,19 @@ def pour_water(times: np.ndarray, lips: np.ndarray, axes: np.ndarray, fill: floa
     at ``rim_height``."""
     times = np.asarray(times, dtype=float)
     axes = np.asarray(axes, dtype=float)
-    remaining = np.minimum.accumulate(water_held(tilt_of(axes), fill))
+    tilt = tilt_of(axes)
+    remaining, head = drain(times, tilt, fill * full_volume())
     poured = np.r_[0.0, -np.diff(remaining)]  # what leaves between the previous sample and this one
+    head = np.r_[0.0, head[:-1]]  # the head that drove it
     flow = poured / np.r_[np.inf, np.maximum(np.diff(times), 1e-12)]
-    speed = np.sqrt(2 * GRAVITY * head_for_flow(flow))
+    before = np.r_[tilt[0], tilt[:-1]]
+    speed = np.where(poured > 0, weir_speed(head, before), 0.0)
+    width = np.where(poured > 0, crest_width(head, before), 0.0)
     velocity = speed[:, None] * exit_direction(axes)
     landing = rim_crossings(np.asarray(lips, dtype=float), velocity, rim_height)
-    inside = inside_opening(landing, target)
-    return PourWater(times, remaining, flow, speed, velocity, np.asarray(lips, dtype=float), landing, inside,
-                     poured, target)
+    inside = sheet_inside(landing, width, target)
+    return PourWater(times, remaining, head, flow, speed, velocity, np.asarray(lips, dtype=float), landing, width,
+                     inside, poured, target)
 
 
 @dataclass(frozen=True)

@@ -161,11 +161,11 @@ def test_what_notebook_07_tells_a_student_to_try(trajectory):
     tried = PourExplorer(trajectory, apbi_lite.paper_task())
     try:
         tried.point["x"].value = -3.0
-        assert "lands 0% of its water inside (misses the glass)" in tried.status.value
+        assert "lands 2% of its water inside (misses the glass)" in tried.status.value
         tried.point["x"].value = 67.0
-        assert "lands 100% of its water inside (pours into the glass)" in tried.status.value
+        assert "lands 99% of its water inside (pours into the glass)" in tried.status.value
         tried.point["x"].value = 77.0
-        assert "lands 0% of its water inside (misses the glass)" in tried.status.value
+        assert "lands 18% of its water inside (misses the glass)" in tried.status.value
         tried.point["x"].value = 550.0
         assert tried.point["x"].max == 550.0 and "is out of reach" in tried.status.value
         tried.point["x"].value = 37.0

@@ -30,7 +30,7 @@ def test_the_rows_were_counted_by_the_locked_mujoco():
     """The lock pins MuJoCo, and the rows are re-made when it moves (a release's solver
     changes which few of the chaotic spheres land: 4.0.1 and 4.1.0 differ by 4 on the
     default pour), so under it every count is exact."""
-    assert {row["mujoco"] for row in ROWS} == {mujoco.__version__}
+    assert {row["mujoco"] for row in ROWS if "refused" not in row} == {mujoco.__version__}
 
 
 @pytest.mark.slow
@@ -39,6 +39,9 @@ def test_the_rows_were_counted_by_the_locked_mujoco():
                          ids=[r["name"] for r in ROWS if r["name"] != DEFAULT_ROW])
 def test_every_stored_row_is_recomputed(stored):
     (now,) = outcome_rows({stored["name"]: stored["policy"]})
+    if "refused" in stored:  # the planner refuses it today, for the same reason
+        assert now == stored
+        return
     assert (now["name"], now["mujoco"], now["particles"]) == (stored["name"], stored["mujoco"], stored["particles"])
     assert (now["in_target"], now["in_source"]) == (stored["in_target"], stored["in_source"])
     # stored rounded to 1 um and 1e-6: what the rounding leaves, not a tolerance for change
@@ -49,3 +52,5 @@ def test_every_stored_row_is_recomputed(stored):
 def test_the_table_shows_both_verdicts():
     text = format_outcomes(ROWS, optimum=ROWS[0]["policy"]).splitlines()
     assert len(text) == len(ROWS) + 1 and "ballistic" in text[0] and "physics" in text[0]
+    refused = [line for line, row in zip(text[1:], ROWS) if "refused" in row]
+    assert all("refused: the pour cannot be made collision-free" in line for line in refused)

@@ -22,11 +22,17 @@ from apbi_lite.robot.water import (
     GRAVITY,
     INNER_HEIGHT,
     INNER_RADIUS,
-    LIP_WIDTH,
+    crest_width,
+    drain,
     head_for_flow,
     pour_water,
+    sheet_inside,
     spill_tilt,
+    tilt_of,
     volume_below_lip,
+    volume_below_plane,
+    weir_flow,
+    weir_speed,
 )
 
 SHOULDER_HEIGHT = 0.346  # DH frame 0 above the base plate
@@ -94,12 +100,16 @@ def test_the_timed_motion_keeps_the_limits_by_finite_differences(pour):
 
 
 def _policy_origin(layout: Layout) -> np.ndarray:
-    """The policy frame's origin (world, m), worked out by hand: the demonstrator's lip at
-    the middle of the main sensor's ranges (39.5, 42, 39) mm throws a 25 ml/s stream
-    sqrt(2 g h) * sqrt(2 * 0.039 / g) along -x, h the head a 37 mm weir needs, and the
+    """The policy frame's origin (world, m), worked out by quadrature: the demonstrator's
+    lip at the middle of the main sensor's ranges (39.5, 42, 39) mm throws a 25 ml/s
+    stream along -x at the flux-weighted speed of the head that passes 25 ml/s over the
+    mouth of a quarter-full glass at its spill tilt, for sqrt(2 * 0.039 / g) s, and the
     target's axis stands where it lands."""
-    head = (25e-6 / (2 / 3 * 0.6 * 0.037 * math.sqrt(2 * 9.81))) ** (2 / 3)
-    throw = math.sqrt(2 * 9.81 * head) * math.sqrt(2 * 0.039 / 9.81)
+    from scipy.optimize import brentq
+
+    theta = spill_tilt(0.25)
+    head = brentq(lambda h: _weir_by_quadrature(h, theta)[0] - 25e-6, 1e-5, 0.03, xtol=1e-12)
+    throw = _weir_by_quadrature(head, theta)[1] * math.sqrt(2 * 0.039 / 9.81)
     axis = np.array([0.0395 - throw, 0.042])
     return np.array([*(np.array(layout.target) - axis), layout.table_height + HEIGHT])
 
@@ -231,11 +241,107 @@ def test_the_volume_below_the_lip_matches_hand_worked_and_sampled_volumes():
     assert spill_tilt(0.8) == pytest.approx(math.atan(0.2 * INNER_HEIGHT / INNER_RADIUS), abs=1e-6)
 
 
-def test_the_weir_head_and_the_torricelli_speed_by_hand():
-    head = 0.005
-    flow = 2 / 3 * DISCHARGE_COEFFICIENT * LIP_WIDTH * math.sqrt(2 * GRAVITY) * head**1.5
-    assert float(head_for_flow(flow)) == pytest.approx(head)
-    assert math.sqrt(2 * GRAVITY * head) == pytest.approx(0.313, abs=1e-3)
+def _sampled_volume(theta: float, head: float, low: float = -INNER_RADIUS, points: int = 1_000_000) -> float:
+    """Monte Carlo: the glass's inside below the horizontal plane ``head`` above the lip,
+    sampled in the part of the glass from ``low`` to r toward the lip (where all of it is)."""
+    rng = np.random.default_rng(1)
+    p = rng.uniform([low, -INNER_RADIUS, 0], [INNER_RADIUS, INNER_RADIUS, INNER_HEIGHT], (points, 3))
+    inside = np.hypot(p[:, 0], p[:, 1]) < INNER_RADIUS
+    height = p[:, 2] * math.cos(theta) - p[:, 0] * math.sin(theta)
+    lip = INNER_HEIGHT * math.cos(theta) - INNER_RADIUS * math.sin(theta)
+    box = (INNER_RADIUS - low) * 2 * INNER_RADIUS * INNER_HEIGHT
+    return float((inside & (height < lip + head)).mean() * box)
+
+
+@pytest.mark.parametrize("degrees, head_mm, low_mm", [(30, 3.0, -37.0), (80, 5.0, -37.0), (92, 4.0, 22.0)])
+def test_the_volume_below_a_plane_above_the_lip_matches_sampled_volumes(degrees, head_mm, low_mm):
+    """Above the lip the rim caps the water on the far side (30 degrees), the bottom cuts
+    the plane (80), and past level only a strip by the lip holds any (92: within 11 mm of
+    the lip side, sampled there so that its few per cent of the glass get enough points)."""
+    theta, head = math.radians(degrees), head_mm / 1000
+    sampled = _sampled_volume(theta, head, low_mm / 1000)
+    assert float(volume_below_plane(theta, head)) == pytest.approx(sampled, rel=0.02)
+
+
+def _weir_by_quadrature(head: float, theta: float) -> tuple[float, float]:
+    """The flow and the flux-weighted speed over the mouth's ellipse (half-axes r, r sin theta), by scipy's quad."""
+    from scipy.integrate import quad
+
+    b = INNER_RADIUS * math.sin(theta)
+
+    def width(z):
+        return 2 * INNER_RADIUS * math.sqrt(max(0.0, z / b * (2 - z / b))) if z < 2 * b else 0.0
+
+    flux = quad(lambda z: math.sqrt(head - z) * width(z), 0, head, limit=200)[0]
+    momentum = quad(lambda z: (head - z) * width(z), 0, head, limit=200)[0]
+    return DISCHARGE_COEFFICIENT * math.sqrt(2 * GRAVITY) * flux, math.sqrt(2 * GRAVITY) * momentum / flux
+
+
+def test_the_weir_over_the_tilted_mouth_by_hand_and_by_quadrature():
+    theta = math.radians(80)
+    b = INNER_RADIUS * math.sin(theta)
+    # a head small next to b: w(z) = 2 r sqrt(2 z / b), so Q = C_d sqrt(2 g) 2 r sqrt(2 / b) (pi / 8) h^2 (not h^1.5)
+    head = 1e-4 * b
+    by_hand = DISCHARGE_COEFFICIENT * math.sqrt(2 * GRAVITY) * 2 * INNER_RADIUS * math.sqrt(2 / b) * math.pi / 8
+    by_hand *= head**2
+    assert float(weir_flow(head, theta)) == pytest.approx(by_hand, rel=1e-3)
+    # ... and the flux-weighted speed is B(3/2, 2) / B(3/2, 3/2) = 32 / (15 pi) of the lowest streamline's
+    lowest = math.sqrt(2 * GRAVITY * head)
+    assert float(weir_speed(head, theta)) == pytest.approx(32 / (15 * math.pi) * lowest, rel=1e-3)
+    for head, degrees in [(0.005, 78), (0.005, 90), (0.0005, 85), (0.02, 10)]:
+        flow, speed = _weir_by_quadrature(head, math.radians(degrees))
+        assert float(weir_flow(head, math.radians(degrees))) == pytest.approx(flow, rel=1e-4)
+        assert float(weir_speed(head, math.radians(degrees))) == pytest.approx(speed, rel=1e-4)
+        assert float(head_for_flow(flow, math.radians(degrees))) == pytest.approx(head, rel=1e-3)
+
+
+def _reservoir_by_scipy(theta: float, water: float, times: np.ndarray) -> np.ndarray:
+    """The water in a glass held at ``theta``: dW/dt = -Q(h(W)), h from W by brentq on the
+    volume below the plane, Q by quadrature, integrated by solve_ivp."""
+    from scipy.integrate import solve_ivp
+    from scipy.optimize import brentq
+
+    floor = float(volume_below_plane(theta, 0.0))
+
+    def rate(_t, w):
+        if w[0] <= floor * (1 + 1e-12):
+            return [0.0]
+        head = brentq(lambda h: float(volume_below_plane(theta, h)) - w[0], 0.0, 0.05, xtol=1e-12)
+        return [-_weir_by_quadrature(head, theta)[0]] if head > 0 else [0.0]
+
+    return solve_ivp(rate, (times[0], times[-1]), [water], t_eval=times, rtol=1e-6, atol=1e-12).y[0]
+
+
+def _drains_like(model: np.ndarray, reference: np.ndarray, excess: float) -> bool:
+    """The comparison: the water left agrees at every sample within 2% of the water that starts above the lip."""
+    return bool(np.max(np.abs(model - reference)) <= 0.02 * excess)
+
+
+def test_the_reservoir_drains_as_scipy_integrates_it_and_the_quasi_static_model_is_rejected():
+    """A glass a quarter full (spilling from 78 degrees) held at 82: the water above the lip
+    drains over seconds. The quasi-static model (the negative control: it lets all
+    of it go at once) fails the same comparison."""
+    theta, water = math.radians(82), 0.25 * math.pi * INNER_RADIUS**2 * INNER_HEIGHT
+    times = np.arange(0.0, 3.0, 0.01)
+    excess = water - float(volume_below_plane(theta, 0.0))
+    reference = _reservoir_by_scipy(theta, water, times)
+    model, _ = drain(times, np.full(len(times), theta), water)
+    assert _drains_like(model, reference, excess)
+    above = reference - float(volume_below_plane(theta, 0.0))
+    assert times[np.argmax(above < 0.5 * excess)] > 0.5  # seconds, not the quasi-static reading's one sample
+    quasi_static = np.minimum.accumulate(np.minimum(volume_below_lip(np.full(len(times), theta)), water))
+    assert not _drains_like(quasi_static, reference, excess)
+
+
+def test_the_sheet_lands_inside_by_the_length_of_it_over_the_opening():
+    r = INNER_RADIUS
+    target = (0.5, 0.1)
+    at = lambda dx, dy: np.array([[target[0] + dx, target[1] + dy]])  # noqa: E731
+    assert sheet_inside(at(0, 0), np.array([r]), target)[0] == pytest.approx(1.0)
+    assert sheet_inside(at(0, r), np.array([2 * r]), target)[0] == pytest.approx(0.5)  # centred on the rim
+    assert sheet_inside(at(0.6 * r, 0), np.array([2 * r]), target)[0] == pytest.approx(0.8)  # the chord is 1.6 r
+    assert sheet_inside(at(1.1 * r, 0), np.array([r]), target)[0] == 0.0
+    assert sheet_inside(at(0.9 * r, 0), np.array([0.0]), target)[0] == 1.0  # no width: a point
 
 
 def test_the_water_is_conserved_and_lands_where_ballistics_says(pour):
@@ -243,19 +349,20 @@ def test_the_water_is_conserved_and_lands_where_ballistics_says(pour):
     start = layout.fill * math.pi * INNER_RADIUS**2 * INNER_HEIGHT
     assert water.remaining[0] == pytest.approx(start)
     assert water.poured_volume == pytest.approx(start - water.remaining[-1])
-    assert water.remaining[-1] == pytest.approx(0.0, abs=1e-9)  # past 90 degrees the glass is empty
-    missed = water.poured[~water.inside].sum()
-    assert water.in_target[-1] + missed == pytest.approx(water.poured_volume)
-    assert water.peak_flow(window=0.01) <= layout.pour_rate_ml_s * 1e-6 * 1.001  # the tilt is timed to this flow
-    # ... and no slower than it needs: the tilt takes little more than the water at that flow
-    tilt = pour.timed.times[np.array(pour.timed.phases) == "tilt"]
-    assert tilt[-1] - tilt[0] < water.poured_volume / (layout.pour_rate_ml_s * 1e-6) + 1.0
-    # one sample by hand: fall from the lip to the rim plane
+    assert water.in_target[-1] + ((1 - water.inside) * water.poured).sum() == pytest.approx(water.poured_volume)
+    # the tilt is timed so that it brings no more than the pour rate over the lip (the outflow lags behind it)
+    axes = pour.link_world["glass"][:, :3, 2]
+    brought = -np.diff(np.minimum.accumulate(np.minimum(volume_below_lip(tilt_of(axes)), start)))
+    assert np.max(brought / np.diff(water.times)) <= layout.pour_rate_ml_s * 1e-6 * 1.001
+    running = water.poured > 0
+    assert np.all(water.speed[running] < np.sqrt(2 * GRAVITY * water.head[running]))  # flux-weighted, below the lowest
+    # one sample by hand: fall from the lip to the rim plane, at the speed of the head that drove it
     i = int(np.argmax(water.poured))
     v, lip = water.velocity[i], water.lips[i]
     t = (v[2] + math.sqrt(v[2] ** 2 + 2 * GRAVITY * (lip[2] - layout.rim_height))) / GRAVITY
     np.testing.assert_allclose(water.landing[i, :2], lip[:2] + v[:2] * t, atol=1e-12)
-    assert water.speed[i] == pytest.approx(math.sqrt(2 * GRAVITY * float(head_for_flow(water.flow[i]))))
+    assert water.speed[i] == pytest.approx(float(weir_speed(water.head[i], tilt_of(axes[i - 1]))))
+    assert water.width[i] == pytest.approx(float(crest_width(water.head[i], tilt_of(axes[i - 1]))))
 
 
 def test_the_default_pour_lands_in_the_glass(pour):
@@ -282,18 +389,19 @@ def test_the_tolerance_map_and_the_picks(pour):
     assert result["farthest"] == 2 and result["farthest_mm"] == pytest.approx(50.0)  # the pour is at (37, 42)
 
 
-def test_more_water_than_planned_spills_on_the_way(pour):
+def test_more_water_than_planned_leaves_earlier_and_faster_but_still_lands(pour):
+    """With the reservoir the outflow lags behind the tilt: a glass up to 60% full, poured
+    as planned for 25%, still lands at least 90% inside, though from 60% water leaves
+    while the glass is carried and lowered, at a higher peak flow."""
     layout = pour.layout
     assert fill_shares(pour, [layout.fill])[0] == pytest.approx(pour.outcome.landed_share)
-    shares = fill_shares(pour, [0.1, 0.25, 0.3, 0.4])
-    assert shares[0] == pytest.approx(1.0) and np.all(np.diff(shares[1:]) < 0) and shares[-1] < 0.9
-    # 40% full, the glass spills below the tilt it is carried at: water leaves before the tilt does
-    assert spill_tilt(0.4) < abs(layout.pre_tilt)
+    assert np.all(fill_shares(pour, [0.1, 0.4, 0.6]) >= 0.9)
+    assert spill_tilt(0.6) < abs(layout.pre_tilt) < spill_tilt(layout.fill)
     axes = pour.link_world["glass"][:, :3, 2]
-    water = pour_water(pour.water.times, pour.water.lips, axes, 0.4, layout.target, layout.rim_height)
+    full = pour_water(pour.water.times, pour.water.lips, axes, 0.6, layout.target, layout.rim_height)
     early = np.isin(pour.timed.phases, ["lift", "carry", "lower"])
-    assert water.poured[early].sum() > 0
-    assert water.poured_volume == pytest.approx(0.4 * math.pi * INNER_RADIUS**2 * INNER_HEIGHT)
+    assert full.poured[early].sum() > 0 and pour.water.poured[early].sum() == 0
+    assert full.peak_flow() > 2 * pour.water.peak_flow()
 
 
 @pytest.mark.physics
@@ -301,7 +409,8 @@ def test_a_pour_50_mm_off_lands_outside_in_both_verdicts():
     from apbi_lite.robot.physics import simulate_pour
 
     off = plan_pour({"x": 37.0, "y": -8.0, "z": 40.0})  # 50 mm off in y
-    assert off.outcome.landed_share < 0.1 and not off.outcome.lands_in_glass
+    # the sheet, as wide as the crest (up to 48 mm), reaches the opening with its near edge
+    assert 0.0 < off.outcome.landed_share < 0.5 and not off.outcome.lands_in_glass
     # the spheres leave as a sheet as wide as the mouth, whose near edge reaches the
     # opening: 16 of 60 land in (the lock's MuJoCo 4.2.0; 19 with 4.1.0), a miss by the verdict's 90%
     assert simulate_pour(off, particles=60).share < 0.5
@@ -375,7 +484,7 @@ def test_the_figures_are_titled_and_labelled_with_units(pour):
 
         glass = next(p for p in landing.axes[0].patches if isinstance(p, Circle))
         layout = Layout()
-        axis = (np.array(layout.target) - _policy_origin(layout)[:2]) * 1000
+        axis = layout.target_in_policy()
         np.testing.assert_allclose(glass.center, axis, atol=1e-6)  # drawn where it stands
         (x0, x1), (y0, y1) = landing.axes[0].get_xlim(), landing.axes[0].get_ylim()
         r = RADIUS * 1000

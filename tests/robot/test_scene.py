@@ -96,7 +96,10 @@ def test_a_glass_shows_its_water_only_when_it_has_some(trajectory):
         assert np.allclose(height, np.maximum(fraction, HIDDEN))
     source = np.array(tracks[("source/water/level", "visible")].values)
     target = np.array(tracks[("target/water/level", "visible")].values)
-    assert source[0] and not source[-1] and not target[0] and target[-1]  # the water changes glasses
+    assert source[0] and not target[0] and target[-1]  # the water changes glasses
+    # ... all but what the reservoir still holds when the glass tilts back (a few ml, shown if over EMPTY)
+    assert source[-1] == (water.remaining[-1] / full_volume() >= EMPTY)
+    assert water.remaining[-1] < 0.03 * water.remaining[0]
 
 
 def test_a_visualizer_leaves_no_server_even_when_its_block_fails():
