@@ -402,9 +402,9 @@ def moves_of(page, w: dict) -> list:
 
 @pytest.mark.parametrize("path", PATHS, ids=[p.stem for p in PATHS])
 def test_the_students_copy_runs_in_jupyterlab_its_explorers_redraw_and_its_checks_say_not_done(lab, lab_page, path):
-    """As a student does: run the cells down to each explorer, move its controls, run on
-    (notebook 07 closes its explorer in a later cell); every exercise's check, run on its
-    stub, says so."""
+    """As a student does: run the cells down to each explorer, move its controls, run on;
+    once every cell has run (as after Run All Cells), each explorer still redraws; every
+    exercise's check, run on its stub, says so."""
     explorers = explorer_cells(path)
     if path.name[:2] in EXPLORERS:
         assert explorers, f"{path.name}: the committed notebook shows no explorer"
@@ -442,6 +442,9 @@ def test_the_students_copy_runs_in_jupyterlab_its_explorers_redraw_and_its_check
         after = page.evaluate(CELLS_JS)
         errors = [f"cell {c['i'] + 1}: {e}" for c in after for e in c["errors"]]
         assert errors == [], f"{path.name}: after moving the controls: {errors}"
+        for i in explorers:  # no later cell has closed it
+            (w,) = page.evaluate(WIDGETS_JS, [i])
+            timings.append(redraws(page, i, moves_of(page, w)[0]))
         for i in check_cells(path):
             assert "not done yet" in after[i]["text"], f"{path.name}, cell {i + 1}: {after[i]['text']!r}"
         assert problems == [], f"{path.name}: {problems}"
