@@ -520,6 +520,11 @@ def test_a_server_started_until_its_parent_dies_dies_when_the_test_process_is_ki
     assert parent.stdout is not None
     server = psutil.Process(int(parent.stdout.readline()))
     try:
+        # setpriv sets the death signal, then becomes the server: a parent killed before
+        # that (a loaded machine may not have run setpriv yet) cannot signal it
+        deadline = time.monotonic() + 30
+        while server.cmdline()[:1] != ["sleep"] and time.monotonic() < deadline:
+            time.sleep(0.05)
         parent.kill()
         parent.wait(timeout=10)
         psutil.wait_procs([server], timeout=10)
