@@ -14,12 +14,15 @@ import numpy as np
 
 from .. import gaussian
 from ..algorithm import SensorGaussians, apbi, combine, observer_values
+from ..exact import closed_form
 from ..readings import DEFAULT, SIGMA_DIVISORS
 from ..task import Task, paper_task, task_from_dict
 from .checking import Feedback, diagnose, run_check
 
 #: Notebook 03, exercise 1: the shared sample set whose picks the student predicts (mm).
-PREDICTION_SAMPLES = (34.0, 37.0, 40.0, 43.0, 46.0)
+#: Chosen so that every shortcut in :data:`_PICK_RULES` (the main sensor alone, the
+#: observers alone, the fused mean, the dense-limit optimum) misses on at least one axis.
+PREDICTION_SAMPLES = (36.0, 38.0, 40.0, 41.0, 43.0)
 
 
 def _close(a, b, rtol: float = 1e-9) -> bool:
@@ -37,6 +40,10 @@ _BELIEF_CASES = [(35.0, 44.0, "2-sigma"), (40.0, 44.0, "1-sigma"), (31.0, 47.0, 
 
 NOT_AN_ARRAY = ("it must take the whole array u at once and return an array of the same shape, one density per "
                 "point: use np.exp, not math.exp (the exercise asks for a function of NumPy arrays)")
+A_LIST = ("it returned a list: the values may be right, but return a NumPy array, computed on the whole array u at "
+          "once (np.exp of an array, no loop), so that it can be used in further array arithmetic")
+LOW_PRECISION = ("your densities are right to {digits} digits only: your array is {dtype}; compute in float64, "
+                 "NumPy's default (do not cast u or the result to {dtype})")
 
 #: Where a belief answer may have centred its curve instead of the midpoint (lo, hi -> mm).
 _MEAN_MISTAKES: list[tuple[Callable[[float, float], float], str]] = [
@@ -121,9 +128,16 @@ def check_belief(answer: BeliefAnswer) -> Feedback:
                 got = answer(u.copy(), lo, hi, rule)
             except TypeError as exc:
                 return [f"{name}: your function raised TypeError on an array ({exc}): {NOT_AN_ARRAY}"]
+            if isinstance(got, list) and len(got) == u.shape[0]:
+                return [f"{name}: {A_LIST}"]
             if not isinstance(got, np.ndarray) or got.shape != u.shape or not np.issubdtype(got.dtype, np.number):
                 what = f"an array of shape {got.shape}" if isinstance(got, np.ndarray) else type(got).__name__
                 return [f"{name}: it returned {what} for {u.shape[0]} points: {NOT_AN_ARRAY}"]
+            if np.issubdtype(got.dtype, np.floating) and np.finfo(got.dtype).bits < 64:
+                right = gaussian.pdf(u, mean, (hi - lo) / SIGMA_DIVISORS[rule])
+                eps = float(np.finfo(got.dtype).eps)
+                if np.allclose(got, right, rtol=10 * eps, atol=10 * eps * right.max()):
+                    return [f"{name}: " + LOW_PRECISION.format(digits=np.finfo(got.dtype).precision, dtype=got.dtype)]
             got = got.astype(float)
             if not np.all(np.isfinite(got)) or np.any(got < 0):
                 return [f"{name}: a density is finite and never negative, yours is not"]
@@ -244,6 +258,11 @@ _CALC_VAL_MISTAKES: list[tuple[Callable, str]] = [
      "it matches R(u) x gamma x alpha': alpha = R(u) + gamma alpha', a sum, not a product"),
     (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * np.sum(Rn(U)) * np.sum(Zn(U)),
      "it matches (sum of R') x (sum of Z'): the backup sums the products R(u') T Z(u') term by term"),
+    (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * np.sum(R(U) * Zn(U)),
+     "it matches a backup with this horizon's reward R in place of R_next: each term is R(h-1, u') x T x "
+     "Z(h-1, u'), the next horizon's reward at the next horizon's sample"),
+    (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * np.sum(Rn(U) + Zn(U)),
+     "it matches a backup of R_next(u') + Z_next(u'): each term is the product R(h-1, u') x T x Z(h-1, u')"),
     (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * np.sum(Rn(U)),
      "it matches a backup of the rewards alone: each term is R(h-1, u') x T x Z(h-1, u'), weight it by Z"),
     (lambda u, R, gamma, U, Rn, Zn: R(u) + gamma * np.sum(Zn(U)),
@@ -279,6 +298,10 @@ def check_calc_val(answer: CalcValAnswer) -> Feedback:
 # ----------------------------------------------------------------- notebook 03, exercise 1
 #: Rules a wrong prediction may have followed: (the sample it picks on axis a, what to say).
 _PICK_RULES: list[tuple[Callable[[SensorGaussians, int, np.ndarray], float], str]] = [
+    (lambda g, a, u: u[np.argmin(np.abs(u - _fused_mean(g, a)))],
+     "the sample nearest the four sensors' fused mean (the Bayesian answer, notebook 02 section 7): APBI does not "
+     "fuse; it multiplies the main sensor's Gaussian by each observer's and adds the products, so each observer "
+     "counts by how well it agrees with the main sensor, not by its precision alone"),
     (lambda g, a, u: u[np.argmax(g.reward(a, u))],
      "the sample where the main sensor's reward R is largest: V also weighs every observer's belief, "
      "V = sum_o b_o (R + gamma alpha'_o)"),
@@ -287,9 +310,23 @@ _PICK_RULES: list[tuple[Callable[[SensorGaussians, int, np.ndarray], float], str
      "the main sensor counts"),
     (lambda g, a, u: u[np.argmax(g.belief(a, u).max(axis=0))],
      "the peak of one observer's belief: V sums all observers (Definition 6), each times R + gamma alpha'"),
+    (lambda g, a, u: u[np.argmin(np.abs(u - _dense_optimum(a)))],
+     "the sample nearest the dense-limit optimum (notebook 02 section 6): that is where V peaks when the backup "
+     "is summed over very many samples; here it sums five terms, and the reward term still decides"),
 ]
 NOT_A_SAMPLE = "not one of the samples: APBI only ever picks a sample (Algorithm 2, line 7)"
-NOT_THE_BEST = "not the best sample: compute V = sum_o b_o (R + gamma alpha'_o) at each one"
+NOT_THE_BEST = ("not the best sample: weigh, at each sample, the main sensor's Gaussian times each observer's "
+                "(how far it is from each midpoint, in that sensor's sd)")
+
+
+def _fused_mean(g: SensorGaussians, a: int) -> float:
+    """The precision-weighted mean of axis a's four sensors (the Bayesian fusion)."""
+    return float(gaussian.fuse(np.r_[g.main_mean[a], g.obs_mean[:, a]], np.r_[g.main_sd[a], g.obs_sd[:, a]])[0])
+
+
+def _dense_optimum(a: int) -> float:
+    """Table 1's continuous optimum in the dense limit under the default reading (mm)."""
+    return float(closed_form(paper_task())[a])
 
 
 def check_pick_prediction(answer: Callable[[], Mapping[str, float] | Sequence[float]]) -> Feedback:
@@ -317,8 +354,9 @@ def check_pick_prediction(answer: Callable[[], Mapping[str, float] | Sequence[fl
                                 f"{', '.join(f'{v:g}' for v in PREDICTION_SAMPLES)} mm")
                 continue
             share = values[a][list(PREDICTION_SAMPLES).index(pick)] / values[a].max()
-            why = next((message for rule, message in _PICK_RULES if pick == rule(g, a, u)),
-                       NOT_THE_BEST)
+            matched = [message for rule, message in _PICK_RULES if pick == rule(g, a, u)]
+            why = (NOT_THE_BEST if not matched else matched[0] if len(matched) == 1
+                   else "what more than one shortcut gives: " + "; or ".join(matched))
             problems.append(f"{axis}: {pick:g} is {why}; its V is {100 * share:.2g}% of the best sample's on {axis}")
         return problems
 
@@ -339,31 +377,40 @@ def _other_task() -> Task:
 
 
 #: Slips in V_a(u) = sum_o b_o(u) (R(u) + gamma alpha'_o): what each would return from
-#: (b, R, gamma, alpha' per observer, the next axis's terms, a backup of the current axis).
-_AXIS_VALUE_MISTAKES: list[tuple[Callable[..., np.ndarray], str]] = [
-    (lambda b, R, gamma, alpha, terms, own: (b * (R + alpha)).sum(axis=0),
+#: (b, R, gamma, alpha' per observer, the next axis's terms, a backup of the current axis,
+#: one of axis a - 1 at the next axis's samples); None where the slip does not apply.
+_AXIS_VALUE_MISTAKES: list[tuple[Callable[..., np.ndarray | None], str]] = [
+    (lambda b, R, gamma, alpha, terms, own, previous: (b * (R + alpha)).sum(axis=0),
      "you forgot gamma: V_o = b_o (R + gamma alpha'_o) (Algorithm 3)"),
-    (lambda b, R, gamma, alpha, terms, own: (b * (R + gamma * alpha)).max(axis=0),
+    (lambda b, R, gamma, alpha, terms, own, previous: (b * (R + gamma * alpha)).max(axis=0),
      "you took the best observer (the max reading of Algorithms 1-2): Definition 6 sums over observations"),
-    (lambda b, R, gamma, alpha, terms, own: (b * (R + gamma * terms.mean(axis=-1)[:, None])).sum(axis=0),
+    (lambda b, R, gamma, alpha, terms, own, previous: (b * (R + gamma * terms.mean(axis=-1)[:, None])).sum(axis=0),
      "your backup is the mean over the next samples: Algorithm 4 sums them"),
-    (lambda b, R, gamma, alpha, terms, own: (b * R + gamma * alpha).sum(axis=0),
+    (lambda b, R, gamma, alpha, terms, own, previous: (b * R + gamma * alpha).sum(axis=0),
      "you added gamma alpha' outside the belief: Algorithm 2, line 4 multiplies b by the whole alpha, "
      "V = b (R + gamma alpha')"),
-    (lambda b, R, gamma, alpha, terms, own: (b * R).sum(axis=0),
+    (lambda b, R, gamma, alpha, terms, own, previous: (b * R).sum(axis=0),
      "you left out the backup gamma alpha'_o (Algorithms 3-4)"),
-    (lambda b, R, gamma, alpha, terms, own: (b * (R + gamma * alpha.sum())).sum(axis=0),
+    (lambda b, R, gamma, alpha, terms, own, previous: (b * (R + gamma * alpha.sum())).sum(axis=0),
      "you used one alpha' summed over all observers: each observer o has its own, with Z_o on the next axis"),
-    (lambda b, R, gamma, alpha, terms, own: (b * (R + gamma * own)).sum(axis=0),
+    (lambda b, R, gamma, alpha, terms, own, previous: (b * (R + gamma * own)).sum(axis=0),
      "your backup reads the current axis a: it sums over the next horizon's samples, axis a + 1"),
-    (lambda b, R, gamma, alpha, terms, own: b * (R + gamma * alpha),
+    (lambda b, R, gamma, alpha, terms, own, previous: None if previous is None
+     else (b * (R + gamma * previous)).sum(axis=0),
+     "your backup reads axis a - 1 (the paper's h - 1): here the axes count up, a = 0 is x and the axis decided "
+     "next is a + 1, the one u_next belongs to; the paper's horizons count down, so its h - 1 is our a + 1"),
+    (lambda b, R, gamma, alpha, terms, own, previous: b * (R + gamma * alpha),
      "you returned V per observer: sum them over the observers (Definition 6)"),
 ]
 LAST_AXIS_CRASH = ("where u_next is None: the last horizon has nothing after it, so its alpha' is 0")
+SHAPES = ("the shapes do not fit: b = g.belief(a, u) is (observers, n) = {b}, R = g.reward(a, u) is (n,) = {r}, "
+          "and alpha' is one number per observer, shape (observers, 1) = ({o}, 1) (sum the next axis's terms "
+          "over axis 1 with keepdims=True), so that b * (R + gamma * alpha') is (observers, n) and its sum over "
+          "axis 0 one value per sample")
 
 
 def _axis_value_mistakes(g: SensorGaussians, a: int, u: np.ndarray, u_next,
-                         gamma: float) -> list[tuple[np.ndarray, str]]:
+                         gamma: float) -> list[tuple[np.ndarray | None, str]]:
     """What each slip of :data:`_AXIS_VALUE_MISTAKES` returns on this case, with its message."""
     b, R = g.belief(a, u), g.reward(a, u)
     if u_next is None:
@@ -372,7 +419,10 @@ def _axis_value_mistakes(g: SensorGaussians, a: int, u: np.ndarray, u_next,
         terms = g.reward(a + 1, u_next) * g.belief(a + 1, u_next)  # (observers, n_next)
     alpha = terms.sum(axis=-1)[:, None]
     own = (g.reward(a, u) * g.belief(a, u)).sum(axis=-1)[:, None]  # a backup from the current axis
-    return [(mistake(b, R, gamma, alpha, terms, own), message) for mistake, message in _AXIS_VALUE_MISTAKES]
+    previous = (None if u_next is None  # axis a - 1 at the next axis's samples (on x, Python's -1: the last)
+                else (g.reward(a - 1, u_next) * g.belief(a - 1, u_next)).sum(axis=-1)[:, None])
+    return [(mistake(b, R, gamma, alpha, terms, own, previous), message)
+            for mistake, message in _AXIS_VALUE_MISTAKES]
 
 
 def check_axis_value(answer: AxisValueAnswer) -> Feedback:
@@ -401,12 +451,16 @@ def check_axis_value(answer: AxisValueAnswer) -> Feedback:
             except Exception as exc:
                 if u_next is None:
                     return [f"{name}: your code raised {type(exc).__name__} on the last axis, {LAST_AXIS_CRASH}"]
+                if isinstance(exc, ValueError) and "broadcast" in str(exc):
+                    b = g.belief(a, u)
+                    return [f"{name}: your code raised ValueError ({exc}): "
+                            + SHAPES.format(b=b.shape, r=u.shape, o=b.shape[0])]
                 raise
             got = np.asarray(got, dtype=float)
             if _close(got, expected):
                 continue
             for wrong, message in _axis_value_mistakes(g, a, u, u_next, task.gamma):
-                if _close(got, wrong):
+                if wrong is not None and _close(got, wrong):
                     return [f"{name}: {message}"]
             if got.shape != expected.shape:
                 return [f"{name}: your V has shape {got.shape}, expected one value per sample, {expected.shape}"]
@@ -421,10 +475,12 @@ def check_axis_value(answer: AxisValueAnswer) -> Feedback:
 #: What each check recognises, as it says it: the messages of its mistake tables (the
 #: teacher's guide lists them).
 MISTAKES: dict[str, list[str]] = {
-    "check_belief": [NOT_AN_ARRAY, *(f"centred {m}" for _, m in _MEAN_MISTAKES), *(m for _, m in _SPREAD_MISTAKES),
+    "check_belief": [NOT_AN_ARRAY, A_LIST, LOW_PRECISION.format(digits=6, dtype="float32"),
+                     *(f"centred {m}" for _, m in _MEAN_MISTAKES), *(m for _, m in _SPREAD_MISTAKES),
                      OTHER_RULE.format(divisor=4, other="2-sigma") + " (or any other rule than the one given)",
                      *(m for _, m in _FRONT_MISTAKES)],
     "check_calc_val": list(dict.fromkeys(m for _, m in _CALC_VAL_MISTAKES)),
     "check_pick_prediction": [NOT_A_SAMPLE, *(m for _, m in _PICK_RULES)],
-    "check_axis_value": [LAST_AXIS_CRASH, *(m for _, m in _AXIS_VALUE_MISTAKES)],
+    "check_axis_value": [LAST_AXIS_CRASH, SHAPES.format(b="(3, n)", r="(n,)", o=3),
+                         *(m for _, m in _AXIS_VALUE_MISTAKES)],
 }

@@ -38,6 +38,9 @@ _MISTAKES: list[tuple[Callable[[DiscretePOMDP, np.ndarray, int, int], np.ndarray
 
 
 NOT_NORMALISED = "divide by Pr(o | b, a) so that it sums to 1"
+SHAPES = ("the shapes do not fit: b is (states,) = {b}, model.T[a] is T[a, s, s'] = {t} and model.Z[a] is "
+          "Z[a, s', o] = {z} (states x observations); the likelihood of hearing o in each next state s' is the "
+          "column model.Z[a, :, o], shape (states,), not the row model.Z[a, o]")
 
 
 def check_belief_update(answer: BeliefUpdate) -> Feedback:
@@ -54,7 +57,13 @@ def check_belief_update(answer: BeliefUpdate) -> Feedback:
     def compare() -> list[str]:
         for name, model, b, a, o in cases:
             expected = belief_update(model, b, a, o)
-            got = np.asarray(answer(model, b.copy(), a, o), dtype=float)
+            try:
+                got = np.asarray(answer(model, b.copy(), a, o), dtype=float)
+            except (ValueError, IndexError) as exc:
+                if "broadcast" not in str(exc) and "out of bounds" not in str(exc) and "mismatch" not in str(exc):
+                    raise
+                return [f"{name}: your code raised {type(exc).__name__} ({exc}): "
+                        + SHAPES.format(b=b.shape, t=model.T[a].shape, z=model.Z[a].shape)]
             if got.shape != expected.shape:
                 return [f"{name}: your belief has shape {got.shape}, expected {expected.shape}"]
             if np.allclose(got, expected, atol=1e-9):
@@ -73,4 +82,5 @@ def check_belief_update(answer: BeliefUpdate) -> Feedback:
 
 
 #: What the check recognises, as it says it (the teacher's guide lists them).
-MISTAKES: dict[str, list[str]] = {"check_belief_update": [NOT_NORMALISED, *(m for _, m in _MISTAKES)]}
+MISTAKES: dict[str, list[str]] = {"check_belief_update": [NOT_NORMALISED, *(m for _, m in _MISTAKES),
+                                                         SHAPES.format(b="(3,)", t="(3, 3)", z="(3, 2)")]}

@@ -49,6 +49,9 @@ _BACKUP_MISTAKES: list[tuple[Callable[..., float | None], str]] = [
      "Gaussian's mass there"),
     (lambda n, r, z, iv, inside, line: n / (iv[1] - iv[0]) * inside / line,
      "you left out the product's scale N(m1; m2, s1^2 + s2^2): R Z is that scale times a normalised Gaussian"),
+    (lambda n, r, z, iv, inside, line: n / (iv[1] - iv[0]) * inside / line * float(pdf(r[0], z[0], r[1] + z[1])),
+     "your scale is N(m1; m2, (s1 + s2)^2): you added the sds, not the variances; the scale of a product of "
+     "Gaussians is N(m1; m2, s1^2 + s2^2)"),
 ]
 
 
@@ -70,7 +73,8 @@ def check_expected_backup(answer: Callable[[int, tuple, tuple, tuple], float]) -
                 if _same(got[n], expected):
                     continue
                 why = (first_mistake(got[n], _BACKUP_MISTAKES, args, partial(_near_wrong, expected))
-                       or f"expected {expected:.6g}, got {got[n]:.6g}")
+                       or f"expected {expected:.10g}, got {got[n]:.10g} (relative difference "
+                          f"{abs(got[n] - expected) / abs(expected):.2g}; within {SAME_REL:g} counts as right)")
                 if not math.isclose(got[_BACKUP_COUNTS[-1]], _BACKUP_COUNTS[-1] * got[1], rel_tol=1e-6):
                     why += f"; and {NOT_LINEAR}"
                 return [f"R = N{reward}, Z = N{observation} on {list(interval)}, n = {n}: {why}"]
@@ -80,13 +84,18 @@ def check_expected_backup(answer: Callable[[int, tuple, tuple, tuple], float]) -
                      "n / (hi - lo) x scale x mass: linear in n, so the backup outgrows the reward term")
 
 
+#: How close an expected backup must be (relative): a numerical integral (np.trapezoid on a
+#: fine grid, scipy's quad) is right to about 1e-8 and should pass; a slip is off by far more.
+SAME_REL = 1e-6
+
+
 def _same(a: float, b: float) -> bool:
-    return math.isclose(a, b, rel_tol=1e-9)
+    return math.isclose(a, b, rel_tol=SAME_REL)
 
 
 def _near_wrong(expected: float, got: float, wrong: float) -> bool:
     """Like :func:`_wrong_and_same`, to the precision of a numerical integral."""
-    return not math.isclose(wrong, expected, rel_tol=1e-9) and math.isclose(got, wrong, rel_tol=1e-7)
+    return not math.isclose(wrong, expected, rel_tol=SAME_REL) and math.isclose(got, wrong, rel_tol=SAME_REL)
 
 
 def _wrong_and_same(expected: float, got: float, wrong: float) -> bool:
@@ -107,7 +116,7 @@ Y_CHANGES: dict[str, tuple[str, Callable[[], float], Callable[[], float], str]] 
         "the mean backup does not grow with n, so the reward (the main sensor's y, midpoint 42 mm) keeps "
         "its pull on y"),
     "1 sample per mm instead of the dense limit": (
-        "default reading, density 1/mm vs the limit", lambda: _y(), lambda: _y(density=1.0),
+        "default reading, the limit vs density 1/mm", lambda: _y(), lambda: _y(density=1.0),
         "at a finite density the summed backup is finite, so the reward (midpoint 42 mm) still counts"),
     "10 samples per mm instead of 1": (
         "default reading, density 1/mm vs 10/mm", lambda: _y(density=1.0), lambda: _y(density=10.0),
@@ -172,8 +181,11 @@ def check_y_direction(answer: Callable[[str], str]) -> Feedback:
     change in :data:`Y_CHANGES`, against the closed form. A wrong prediction gets its
     hint (:data:`Y_HINTS`), not the answer; a right one, the numbers and why."""
 
+    right: list[str] = []
+
     def compare() -> list[str]:
-        wrong, right = [], []
+        wrong = []
+        right.clear()
         for change, (what, _, _, why) in Y_CHANGES.items():
             said = answer(change)
             if not isinstance(said, str) or said.strip().lower() not in _DIRECTIONS:
@@ -187,9 +199,12 @@ def check_y_direction(answer: Callable[[str], str]) -> Feedback:
             return []
         return [*wrong, f"{len(right)} of {len(Y_CHANGES)} right", *right]
 
-    return run_check("which way y moves", compare,
-                     f"all {len(Y_CHANGES)} right: under the summed backup the reward pulls y toward 42 mm, "
-                     "less the more samples there are")
+    feedback = run_check("which way y moves", compare,
+                         f"all {len(Y_CHANGES)} right: under the summed backup the reward pulls y toward 42 mm, "
+                         "less the more samples there are")
+    if feedback.passed:
+        feedback.messages.extend(right)
+    return feedback
 
 
 # --- Notebook 05, exercise 1: the share of seeds within 2 mm --------------------------

@@ -46,10 +46,25 @@ def test_expected_backup_agrees_with_a_monte_carlo_sum():
     (lambda n, r, z, iv: reference_backup(n, r, z, (-1e9, 1e9)) * 2e9 / (iv[1] - iv[0]), "whole line"),
     (lambda n, r, z, iv: reference_backup(n, r, z, iv) / (reference_backup(1, r, z, (-1e9, 1e9)) * 2e9),
      "left out the product's scale"),
+    (lambda n, r, z, iv: reference_backup(n, r, z, iv) / (reference_backup(1, r, z, (-1e9, 1e9)) * 2e9)
+     * math.exp(-((r[0] - z[0]) ** 2) / (2 * (r[1] + z[1]) ** 2)) / (math.sqrt(2 * math.pi) * (r[1] + z[1])),
+     "you added the sds, not the variances"),
 ])
 def test_expected_backup_mistakes_are_named(wrong, says):
     fb = exercises.check_expected_backup(wrong)
     assert not fb.passed and says in fb.messages[0], str(fb)
+
+
+def test_expected_backup_by_a_numerical_integral_passes_and_a_near_miss_is_told_how_near():
+    """np.trapezoid on a fine grid is right to about 1e-8: it passes. An answer 0.1% off
+    is told the relative difference, not two numbers that print alike."""
+    def trapezoid(n, reward, observation, interval):
+        u = np.linspace(*interval, 300_001)
+        pdf = lambda x, m, s: np.exp(-0.5 * ((x - m) / s) ** 2) / (s * math.sqrt(2 * math.pi))  # noqa: E731
+        return n / (interval[1] - interval[0]) * np.trapezoid(pdf(u, *reward) * pdf(u, *observation), u)
+    assert exercises.check_expected_backup(trapezoid).passed
+    fb = exercises.check_expected_backup(lambda n, r, z, iv: 1.001 * reference_backup(n, r, z, iv))
+    assert not fb.passed and "relative difference 0.001" in fb.messages[0], str(fb)
 
 
 def test_expected_backup_that_does_not_grow_is_told_so():
@@ -77,7 +92,11 @@ def test_true_directions_are_the_ones_worked_out_by_hand():
 
 
 def test_y_direction_reference_passes_and_a_wrong_one_gets_a_hint_not_the_answer():
-    assert exercises.check_y_direction(lambda c: EXPECTED[c].upper()).passed
+    right = exercises.check_y_direction(lambda c: EXPECTED[c].upper())
+    assert right.passed
+    # all right: the numbers and the reason for each change, as the exercise promises
+    assert len(right.messages) == 1 + len(Y_CHANGES), str(right)
+    assert any("'backup mean instead of sum': right, 42.534 -> 42.324 mm" in m for m in right.messages)
     change = "gamma 0.5 instead of 0.95, dense limit"
     wrong = dict(EXPECTED, **{change: "down"})
     fb = exercises.check_y_direction(lambda c: wrong[c])
