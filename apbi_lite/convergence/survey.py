@@ -26,7 +26,7 @@ from ..exact import axis_objectives, closed_form, dense_grid, sample_density
 from ..paper import REPORTED_OPTIMUM
 from ..readings import DEFAULT, OPTIONS, Reading
 from ..sampling import sample_bounds
-from ..task import Task, paper_task, reordered, with_gamma
+from ..task import Task, paper_task, reordered, task_from_dict, with_gamma
 from .study import uniform_study
 
 #: Sample densities (samples per mm on 0..150) worth showing: about 20 and 54 samples,
@@ -336,3 +336,44 @@ def density_curve(task: Task | None = None, reading: Reading = DEFAULT, axis: st
     return DensityCurve(axis, float(sample_density(task, 1, reading)[0]), rho,
                         np.array([closed_form(task, reading, r)[i] for r in rho]), limit, flip, shown,
                         np.array([closed_form(task, reading, r)[i] for r in shown]), crossing, tuple(profiles))
+
+
+def moved_main(task: Task, axis: str, shift: float) -> Task:
+    """``task`` with the main sensor's interval on ``axis`` moved by ``shift`` mm."""
+    d = task.to_dict()
+    d["main"][axis] = [v + shift for v in d["main"][axis]]
+    return task_from_dict(d)
+
+
+def mode_heights(task: Task, reading: Reading, axis: str) -> list[tuple[float, float]]:
+    """Per mixture of ``axis``'s objective in the dense limit (one per observer under
+    observations "max", else one), its mode (mm) and the objective's height there: two
+    equal heights are a tie that any change of the inputs breaks one way or the other."""
+    mixtures = axis_objectives(task, reading)[task.axes.index(axis)]
+    return [(m.mode(), float(m(m.mode()))) for m in mixtures]
+
+
+def main_sensor_sweep(task: Task, reading: Reading, source: str, shifts: Sequence[float]) -> np.ndarray:
+    """The continuous optimum of every axis (rows: shifts; columns: axes, mm) as the main
+    sensor's interval on ``source`` moves by each of ``shifts`` mm: how one axis's
+    demonstrator reading reaches the others (through their backups)."""
+    return np.array([closed_form(moved_main(task, source, s), reading) for s in shifts])
+
+
+def jump_shift(task: Task, reading: Reading, source: str, target: str, lo: float, hi: float,
+               jump_mm: float = 1.0) -> float:
+    """The shift of ``source``'s main sensor (mm, between ``lo`` and ``hi``) at which
+    ``target``'s optimum jumps by more than ``jump_mm``: where two of its modes swap
+    places as the higher, bisected to 1e-6 mm."""
+    i = task.axes.index(target)
+
+    def where(s: float) -> float:
+        return float(closed_form(moved_main(task, source, s), reading)[i])
+
+    start = where(lo)
+    if abs(where(hi) - start) <= jump_mm:
+        raise InputError("shift", f"{target}'s optimum does not jump between {lo:g} and {hi:g} mm")
+    while hi - lo > 1e-6:
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if abs(where(mid) - start) <= jump_mm else (lo, mid)
+    return (lo + hi) / 2

@@ -29,7 +29,7 @@ def format_readings_table(rows: Sequence[ReadingRow], axes: Sequence[str] = ("x"
     value shown is the lower, or the first observer's). The margins from the rounding
     flip are left to :func:`format_reproducing`, for the readings where they matter."""
     k = len(axes)
-    head = (f"  {'sigma':<16} {'obs':<4} {'backup':<6} {'round':<5} | {'optimum, closed form':<{8 * k}}| "
+    head = (f"  {'sigma':<16} {'obs':<4} {'backup':<6} {'round':<5} | {'continuous optimum':<{8 * k}}| "
             f"{'half up':<{4 * k}} {'=paper':<6}| "
             f"{'converges':<{4 * k}}| {'1 mm grid':<{4 * k}}| {samples} samples")
     sub = (f"  {'':<16} {'':<4} {'':<6} {'':<5} | " + "".join(f"{a:>7} " for a in axes) + "| "
@@ -90,7 +90,7 @@ def format_variations_table(rows: Sequence[ReadingRow], default: Reading = DEFAU
     """Rows of readings that each change one option of ``default``: the option changed,
     then the columns of :func:`format_readings_table`."""
     k = len(axes)
-    lines = [f"  {'changed from the default':<28}| {'optimum, closed form':<{8 * k}}| {'half up':<{4 * k}} "
+    lines = [f"  {'changed from the default':<28}| {'continuous optimum':<{8 * k}}| {'half up':<{4 * k}} "
              f"{'=paper':<6}| {'converges':<{4 * k}}| {'1 mm grid':<{4 * k}}| {samples} samples =paper",
              f"  {'':<28}| " + "".join(f"{a:>7} " for a in axes) + "| " + "".join(f"{a:>3} " for a in axes)
              + f" {'':<6}| " + "".join(f"{a:>3} " for a in axes) + "| " + "".join(f"{a:>3} " for a in axes) + "|"]
@@ -207,4 +207,12 @@ def spread_table(result: Study, counts: Sequence[int] | None = None) -> str:
                      f"{np.percentile(d, 95):>6.2f} {d.max():>6.2f} {row.within_text(1):>19} "
                      f"{row.within_text(2):>19}   {'':>11} "
                      + " ".join(f"{v:>3g}" for v in np.median(row.picks, axis=0)))
+    return "\n".join(lines)
+
+
+def format_main_sweep(shifts: Sequence[float], optima: np.ndarray, source: str,
+                      axes: Sequence[str] = ("x", "y", "z")) -> str:
+    """:func:`survey.main_sensor_sweep` as a table: one row per shift of ``source``'s main sensor."""
+    lines = [f"main {source} moved (mm)" + "".join(f"{a + ' (mm)':>10}" for a in axes)]
+    lines += [f"{s:>+17.2f}" + "".join(f"{v:>10.3f}" for v in row) for s, row in zip(shifts, optima)]
     return "\n".join(lines)

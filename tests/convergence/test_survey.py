@@ -268,3 +268,44 @@ def test_variations_table_names_the_changed_option_and_its_closed_form():
         (changed,) = [f"{k}={v}" for k, v in reading.to_dict().items() if getattr(DEFAULT, k) != v]
         assert line.split()[0] == changed
         assert [float(v) for v in line.split("|")[1].split()] == pytest.approx(closed_form(TASK, reading), abs=6e-4)
+
+
+def _dense_limit_y_by_hand(task, grid):
+    """y's dense-limit objective under the default reading, from the Gaussians directly:
+    sum_o c_o b_{y,o}(u), with c_o = the integral of R_z Z_{z,o} over 0..150 (trapezoid),
+    the reward term having vanished against the summed backup."""
+    sd = lambda lo, hi: (hi - lo) / 4  # noqa: E731  (2-sigma)
+    z = np.linspace(0.0, 150.0, 300_001)
+    main_z = task.main["z"]
+    r_z = gaussian.pdf(z, sum(main_z) / 2, sd(*main_z))
+    total = np.zeros_like(grid)
+    for obs in task.observers:
+        c = np.trapezoid(r_z * gaussian.pdf(z, sum(obs["z"]) / 2, sd(*obs["z"])), z)
+        total += c * gaussian.pdf(grid, sum(obs["y"]) / 2, sd(*obs["y"]))
+    return total
+
+
+def test_the_main_sensor_on_z_flips_y_between_its_two_peaks_where_a_hand_built_objective_does():
+    """The jump of notebook 04: moving the main sensor's z interval moves y's optimum from
+    near 42.5 to near 39.0 mm. The shift found by bisection on the closed form agrees with
+    y's objective built by hand on a 0.001 mm grid, and the negative control (the mean
+    backup, whose reward keeps y near its own main sensor) has no jump to find."""
+    shift = survey.jump_shift(TASK, DEFAULT, "z", "y", 0.0, 1.0)
+    grid = np.arange(30.0, 50.0, 0.001)
+    for s, near in ((shift - 2e-3, 42.5), (shift + 2e-3, 39.0)):
+        by_hand = grid[np.argmax(_dense_limit_y_by_hand(survey.moved_main(TASK, "z", s), grid))]
+        assert abs(by_hand - near) < 0.1, (s, by_hand)
+        assert survey.main_sensor_sweep(TASK, DEFAULT, "z", [s])[0, 1] == pytest.approx(by_hand, abs=2e-3)
+    with pytest.raises(InputError, match="does not jump"):
+        survey.jump_shift(TASK, DEFAULT.with_(backup="mean"), "z", "y", 0.0, 1.0)
+
+
+def test_mode_heights_show_the_tie_that_observations_max_breaks_on_z():
+    """Under observations=max observers 1 and 2 mirror each other about the main sensor on z:
+    their peaks are equally high, and 0.01 mm of the main sensor decides between them."""
+    best = DEFAULT.with_(observations="max")
+    (m1, h1), (m2, h2), _ = survey.mode_heights(TASK, best, "z")
+    assert h1 == pytest.approx(h2, rel=1e-9) and m2 - m1 > 2.0
+    (_, k1), (_, k2), _ = survey.mode_heights(survey.moved_main(TASK, "z", 0.01), best, "z")
+    assert k2 > k1 * 1.001
+    assert len(survey.mode_heights(TASK, DEFAULT, "z")) == 1   # the sum: one mixture, no tie to break
