@@ -157,6 +157,8 @@ LESSONS: dict[str, Lesson] = {
             "belief: when text and pseudocode disagree, which do you follow, and why?",
             "The 1 mm grid gives y = 42 under every reading tried: what could explain the paper's (37, 43, 40), "
             "and how would you tell the explanations apart?",
+            "Moving the main sensor's z interval by 0.7 mm moves y's optimum by 3.5 mm, while y's own main "
+            "sensor moves it not at all: what does that say about which readings APBI listens to?",
             "Which open choice would you ask the authors about first?",
         ),
     ),
@@ -206,6 +208,8 @@ LESSONS: dict[str, Lesson] = {
             "Each scheme fails on the task its assumption names: given a new task, how would you choose one?",
             "Refinement's share is 96.8% at 300 evaluations and 87.8% at 325: what does that teach about "
             "reading a threshold off a coarse grid?",
+            "For a class: show the two-peak figure before the error curves, then the ablation table; which "
+            "scheme would find a demonstrator none of the observers sees?",
         ),
     ),
     "07_arm_pour": Lesson(

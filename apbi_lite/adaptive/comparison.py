@@ -177,8 +177,9 @@ def distinct_at(task: Task, method: str, n: int, seeds: int | Iterable[int] = 10
                 reading: Reading = DEFAULT) -> float:
     """The distinct points ``method`` evaluates per axis with n evaluations, averaged
     over seeds and axes: the paper's uniform draws repeat once rounded to whole mm
-    (both "uniform" methods draw them); a design's or a scheme's continuous points
-    repeat only where a scheme clips them to the interval's ends."""
+    (both "uniform" methods draw them); a design's continuous points do not; a scheme's
+    repeat where it evaluates a point again, as refinement does once its window, shrinking
+    to 2/k of itself each round, has collapsed onto the peak below floating-point spacing."""
     seeds_ = seed_list(seeds)
     if method.startswith("uniform"):
         points = np.stack(uniform_samples(task, n, seeds_, reading))

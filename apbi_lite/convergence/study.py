@@ -23,11 +23,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..algorithm import AtSamples, Picks, SensorGaussians, apbi, combine, observer_values
-from ..exact import closed_form, sample_density
+from ..exact import closed_form, next_axis_backup, sample_density
 from ..paper import TABLE2, TABLE2_SAMPLES
 from ..readings import DEFAULT, Reading
 from ..results import CountStats, Study, share_within
-from ..sampling import SEED_BLOCK, check_counts, seed_list, uniform_samples
+from ..sampling import SEED_BLOCK, check_counts, sample_bounds, seed_list, uniform_samples
 from ..task import Task, paper_task
 
 
@@ -140,3 +140,46 @@ def sample_run(task: Task | None = None, n: int = 54, seed: int = 0, reading: Re
     grid = np.linspace(window[0], window[1], points)
     return SampleRun(task, n, seed, samples, apbi(task, samples, reading), grid,
                      value_curves(task, samples, reading, [grid] * len(task.axes)), closed_form(task, reading))
+
+
+def quantile_interval(values: np.ndarray, q: float, level: float = 0.95) -> tuple[float, float]:
+    """A distribution-free interval for the ``q`` quantile of the population ``values``
+    were drawn from: the order statistics whose ranks bracket it with probability at
+    least ``level`` (the count of values below the quantile is Binomial(n, q))."""
+    from scipy.stats import binom  # scipy is heavy: imported where it is used
+
+    x = np.sort(np.asarray(values, dtype=float))
+    n = x.size
+    lo = int(binom.ppf((1 - level) / 2, n, q))
+    hi = int(binom.ppf((1 + level) / 2, n, q))
+    return float(x[max(lo - 1, 0)]), float(x[min(hi, n - 1)])
+
+
+def noise_free_errors(task: Task | None = None, counts: Sequence[int] = (20, 54, 100, 300),
+                      seeds: int | Iterable[int] = 1000, reading: Reading = DEFAULT) -> dict[int, np.ndarray]:
+    """Per count n, each seed's error (mm, Euclidean, against the continuous optimum) when
+    every summed backup is replaced by its noise-free expectation, n / width x the
+    integral of R Z over the next axis (:func:`apbi_lite.exact.next_axis_backup`), on the
+    same nested samples as :func:`uniform_study`. Beside the study's own errors this
+    shows how much of the error the backup's sampling noise causes."""
+    task = task or paper_task()
+    counts = check_counts(counts)
+    seed_values = seed_list(seeds)
+    optimum = closed_form(task, reading)
+    g = SensorGaussians.of(task, reading)
+    bounds = sample_bounds(task, reading)
+    errors: dict[int, list[np.ndarray]] = {n: [] for n in counts}
+    for start in range(0, len(seed_values), SEED_BLOCK):
+        block = uniform_samples(task, counts[-1], seed_values[start:start + SEED_BLOCK], reading)
+        at = AtSamples.of(g, block)  # nested draws: each count's are a prefix
+        for n in counts:
+            density = sample_density(task, n, reading)
+            first = at.first(n)
+            picks = []
+            for a, u in enumerate(block):
+                rho_next = density[a + 1] if a + 1 < len(block) else None
+                alpha = next_axis_backup(g, a, bounds, reading, rho_next)  # (observers,)
+                v = combine(first.beliefs[a] * (first.rewards[a] + task.gamma * alpha[:, None]), reading)
+                picks.append(np.take_along_axis(u[:, :n], v.argmax(axis=-1)[:, None], axis=-1)[:, 0])
+            errors[n].append(np.linalg.norm(np.stack(picks, axis=-1) - optimum, axis=-1))
+    return {n: np.concatenate(e) for n, e in errors.items()}

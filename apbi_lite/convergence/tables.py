@@ -13,7 +13,7 @@ from ..exact import sample_density
 from ..paper import REPORTED_OPTIMUM, TABLE2
 from ..readings import DEFAULT, Reading
 from ..results import Study, seeds_share
-from .study import _paper_rows, table2_share
+from .study import _paper_rows, quantile_interval, table2_share
 from .survey import DensityRow, GammaRow, ReadingRow, flip_margin, round_half_up, whole_mm_optimum
 
 
@@ -215,4 +215,31 @@ def format_main_sweep(shifts: Sequence[float], optima: np.ndarray, source: str,
     """:func:`survey.main_sensor_sweep` as a table: one row per shift of ``source``'s main sensor."""
     lines = [f"main {source} moved (mm)" + "".join(f"{a + ' (mm)':>10}" for a in axes)]
     lines += [f"{s:>+17.2f}" + "".join(f"{v:>10.3f}" for v in row) for s, row in zip(shifts, optima)]
+    return "\n".join(lines)
+
+
+def quantile_text(values: np.ndarray, q: float, digits: int = 2) -> str:
+    """The ``q`` quantile of ``values`` with its 95% distribution-free interval: '2.86 [2.77, 2.95]'."""
+    lo, hi = quantile_interval(values, q)
+    return f"{np.quantile(values, q):.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]"
+
+
+def error_quantiles(result: Study, counts: Sequence[int]) -> str:
+    """Per count, the error's median and 95th percentile over seeds (mm), each with its
+    95% interval (order statistics, :func:`study.quantile_interval`)."""
+    lines = [f"error over {len(result.seeds)} seeds (mm), with 95% intervals",
+             f"{'samples':>7} {'median':>20} {'95th percentile':>22}"]
+    for n in counts:
+        d = result.row(n).distance
+        lines.append(f"{n:>7} {quantile_text(d, 0.5):>20} {quantile_text(d, 0.95):>22}")
+    return "\n".join(lines)
+
+
+def noise_free_table(result: Study, noise_free: dict[int, np.ndarray]) -> str:
+    """The study's median error beside the same with a noise-free backup
+    (:func:`study.noise_free_errors`), per count, with 95% intervals."""
+    lines = [f"median error over {len(result.seeds)} seeds (mm), with 95% intervals",
+             f"{'samples':>7} {'APBI':>20} {'noise-free backup':>22}"]
+    for n, errors in noise_free.items():
+        lines.append(f"{n:>7} {quantile_text(result.row(n).distance, 0.5):>20} {quantile_text(errors, 0.5):>22}")
     return "\n".join(lines)

@@ -166,3 +166,49 @@ def test_error_slopes_figure_draws_the_reference_slopes_through_the_median(small
     np.testing.assert_allclose(lines["slope 1/n"].get_ydata() * n, median[at] * 54)
     np.testing.assert_allclose(lines["slope 1/sqrt(n)"].get_ydata() * np.sqrt(n), median[at] * np.sqrt(54))
     matplotlib.pyplot.close(fig)
+
+
+def test_quantile_interval_covers_the_population_quantile_at_its_level():
+    """Order-statistic intervals for the median and the 95th percentile of a uniform(0, 1)
+    population cover the true 0.5 and 0.95 in at least ~95% of 400 samples of 200; the
+    point estimate alone (a zero-width interval), the negative control, almost never does."""
+    from apbi_lite.convergence.study import quantile_interval
+
+    rng = np.random.default_rng(1)
+    for q in (0.5, 0.95):
+        hits = zero_width = 0
+        for _ in range(400):
+            x = rng.uniform(size=200)
+            lo, hi = quantile_interval(x, q)
+            hits += lo <= q <= hi
+            zero_width += np.quantile(x, q) == q
+        assert hits / 400 >= 0.93 and zero_width == 0
+
+
+def test_noise_free_errors_against_a_loop_with_the_integral_by_trapezoid():
+    """Each seed's pick with the backup replaced by n / 150 x the integral of R Z (here by
+    trapezoid, not the closed form), by plain loops over axes, observers and samples; the
+    study's own picks (the summed backup) differ for some seeds, so the comparison can fail."""
+    from apbi_lite.algorithm import SensorGaussians
+    from apbi_lite.convergence.study import noise_free_errors, uniform_study
+    from apbi_lite.exact import closed_form
+    from apbi_lite.sampling import uniform_samples
+
+    task, n, seeds = paper_task(), 54, range(12)
+    g = SensorGaussians.of(task)
+    grid = np.linspace(0.0, 150.0, 150_001)
+    optimum = closed_form(task)
+    expected = []
+    for seed in seeds:
+        u = [np.asarray(s)[0] for s in uniform_samples(task, n, [seed])]
+        pick = []
+        for a in range(3):
+            alpha = [0.0] * 3 if a == 2 else [
+                n / 150 * np.trapezoid(g.reward(a + 1, grid) * g.belief(a + 1, grid)[o], grid) for o in range(3)]
+            values = [sum(g.belief(a, u[a])[o][k] * (g.reward(a, u[a])[k] + task.gamma * alpha[o]) for o in range(3))
+                      for k in range(n)]
+            pick.append(u[a][int(np.argmax(values))])
+        expected.append(np.linalg.norm(np.array(pick) - optimum))
+    got = noise_free_errors(task, [n], seeds)[n]
+    assert got == pytest.approx(expected, abs=1e-9)
+    assert not np.allclose(uniform_study(task, [n], seeds).row(n).distance, expected)
