@@ -240,7 +240,8 @@ LESSONS: dict[str, Lesson] = {
             "Write a belief, an alpha-function and a reward as Gaussian mixtures, and <b, alpha> in closed form.",
             "Follow one backup of continuous-state PBVI: the projection through transition and observation, "
             "the sum over observations, the max over actions.",
-            "Explain why mixtures grow at every backup, and what compressing them to K components costs.",
+            "Explain why mixtures grow at every backup, and what compressing them to K components costs: the "
+            "signed loss at the backup's own belief, compounded to about e / (1 - gamma) at the fixed point.",
             "Compare the continuous solution with discrete PBVI on a fine grid of the same corridor: values and "
             "returns, each with an interval.",
             "Say which of this machinery APBI keeps (Gaussian beliefs, closed-form products) and which it drops "
@@ -257,9 +258,12 @@ LESSONS: dict[str, Lesson] = {
             "there, and what happens at the walls?",
             "Compression keeps the solver tractable at a cost in value: how would you choose K for a new problem?",
             "APBI never updates a belief: for which tasks does that lose nothing, and for which would it matter?",
-            "At the defaults the discrete solver on 400 points matches the continuous policy's returns but "
-            "values the beliefs higher (2.559 against 1.260): why not always discretise, and what would you "
-            "check first to find the gap?",
+            "At the defaults both policies earn alike over 150 steps, but the discrete solver values the beliefs "
+            "higher (2.895 against 1.261): why can equal returns not validate "
+            "values, and which of the two lower bounds is tighter?",
+            "Approximate backups move the fixed point: an error e per backup costs about e / (1 - gamma). "
+            "Why does a compression that keeps the integral of an alpha still lose value at the backup's "
+            "belief, and why does Perseus then stall?",
         ),
     ),
 }

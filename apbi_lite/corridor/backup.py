@@ -23,7 +23,7 @@ import numpy as np
 
 from .. import gaussian
 from ..ties import first_best
-from .mixtures import Mixture, compress, concatenate, inner, inner_table, product
+from .mixtures import COMPRESSIONS, Mixture, compress, concatenate, inner, inner_table, product
 from .model import Corridor
 
 
@@ -97,8 +97,11 @@ def project(model: Corridor, alphas: Mixture) -> Projections:
     return Projections(mixtures, np.tile(model.observation_labels, alphas.components), alphas)
 
 
-def point_backup(model: Corridor, projections: Projections, b: Mixture, components: int) -> tuple[Mixture, int]:
-    """The backed-up alpha-function at belief ``b`` (compressed to ``components``) and its action."""
+def point_backup(model: Corridor, projections: Projections, b: Mixture, components: int,
+                 compression: str = "goldberger-roweis", exact: bool = False) -> tuple[Mixture, int]:
+    """The backed-up alpha-function at belief ``b`` (compressed to ``components`` by
+    ``compression``, :func:`~apbi_lite.corridor.mixtures.compress`; ``exact``: not
+    compressed) and its action."""
     values = projections.values(model, b)  # (A, J, O)
     best = first_best(values, axis=1)  # (A, O)
     rewards = np.array([float(inner(b, r)) for r in model.rewards])
@@ -110,4 +113,21 @@ def point_backup(model: Corridor, projections: Projections, b: Mixture, componen
         chosen = projections.labels == o
         j = best[a, o]
         parts.append(Mixture(model.gamma * m.weights[a, j, chosen], m.means[a, j, chosen], m.variances[a, j, chosen]))
-    return compress(concatenate(parts), components), a
+    alpha = concatenate(parts)
+    return (alpha if exact else compress(alpha, components, method=compression)), a
+
+
+def compression_losses(model: Corridor, value_function: AlphaSet, beliefs: Mixture,
+                       components: int) -> dict[str, np.ndarray]:
+    """The signed value each compression loses per backup at the backup's own belief:
+    <b, alpha_exact> - <b, alpha_compressed> for every belief b of a set (N, Kb), backing
+    up ``value_function`` there (positive: the compressed alpha is worth less at b)."""
+    projections = project(model, value_function.alphas)
+    losses: dict[str, list[float]] = {method: [] for method in COMPRESSIONS}
+    for n in range(len(beliefs.weights)):
+        b = beliefs[n]
+        exact, _ = point_backup(model, projections, b, components, exact=True)
+        worth = float(inner(b, exact))
+        for method in COMPRESSIONS:
+            losses[method].append(worth - float(inner(b, compress(exact, components, method=method))))
+    return {method: np.array(v) for method, v in losses.items()}

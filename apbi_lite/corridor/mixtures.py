@@ -162,12 +162,33 @@ def _spread(f: Mixture, strength: np.ndarray, k: int) -> np.ndarray:
     return np.array(chosen)
 
 
-def compress(f: Mixture, k: int, iterations: int = COMPRESS_ITERATIONS) -> Mixture:
+def gram(f: Mixture, g: Mixture) -> np.ndarray:
+    """<N_i, N_k> for every component i of f and k of g (one-dimensional): N(m_i; m_k, v_i + v_k)."""
+    return gaussian.pdf(f.means[:, None], g.means[None, :], np.sqrt(f.variances[:, None] + g.variances[None, :]))
+
+
+def least_squares_weights(f: Mixture, means: np.ndarray, variances: np.ndarray) -> np.ndarray:
+    """The weights w of sum_c w_c N(m_c, v_c) nearest f in L2: the projection of f onto
+    those Gaussians, G w = h with the Gram matrix G_cd = <N_c, N_d> and h_c = <N_c, f>,
+    both in closed form (least squares with numpy's cutoff where G is near singular)."""
+    basis = Mixture(np.ones_like(means), means, variances)
+    return np.linalg.lstsq(gram(basis, basis), gram(basis, f) @ f.weights, rcond=None)[0]
+
+
+#: The ways :func:`compress` weights its clusters.
+COMPRESSIONS = ("goldberger-roweis", "least-squares")
+
+
+def compress(f: Mixture, k: int, iterations: int = COMPRESS_ITERATIONS,
+             method: str = "goldberger-roweis") -> Mixture:
     """f reduced to at most ``k`` components (Goldberger and Roweis 2004, with signed
     weights): start from ``k`` components spread over f (:func:`_spread`), then alternate
     assigning every component to the cluster Gaussian nearest in KL divergence and
-    refitting each cluster by moment matching with |weights|. A cluster's weight is the
-    sum of its components' signed weights, so the total integral of f is kept exactly.
+    refitting each cluster by moment matching with |weights|. With ``method``
+    "goldberger-roweis" a cluster's weight is the sum of its components' signed weights,
+    so the total integral of f is kept exactly; with "least-squares" the weights are the
+    L2 projection of f onto the clusters' Gaussians (:func:`least_squares_weights`), which
+    keeps <b, f> at every belief b nearer (the value, not the integral).
     A mixture of at most ``k`` components (after dropping zero weights) is returned as is."""
     keep = f.weights != 0
     f = Mixture(f.weights[keep], f.means[keep], f.variances[keep])
@@ -186,5 +207,6 @@ def compress(f: Mixture, k: int, iterations: int = COMPRESS_ITERATIONS) -> Mixtu
         used = np.bincount(labels, minlength=k) > 0
         mean, var = mean[used], np.maximum(var[used], np.finfo(float).tiny)
         labels = np.cumsum(used)[labels] - 1
-    weights = np.bincount(labels, f.weights, len(mean))
-    return Mixture(weights, mean, var)
+    if method == "least-squares":
+        return Mixture(least_squares_weights(f, mean, var), mean, var)
+    return Mixture(np.bincount(labels, f.weights, len(mean)), mean, var)

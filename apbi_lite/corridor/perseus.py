@@ -1,9 +1,14 @@
 """Perseus over a belief set with Gaussian-mixture alpha-functions (Porta et al. 2006).
 
-The same randomized stage as the discrete solver's (:func:`apbi_lite.primer.pomdp.perseus_stage`),
+The same randomized stage and outer loop as the discrete solver's
+(:func:`apbi_lite.primer.pomdp.perseus_stage`, :func:`~apbi_lite.primer.pomdp.perseus_loop`),
 with :func:`apbi_lite.corridor.backup.point_backup` as the backup. It starts from one
-very broad negative Gaussian below min r / (1 - gamma) over the corridor, a lower bound
-on every policy's value, so the value at every belief of the set never decreases.
+very broad negative Gaussian below min r / (1 - gamma) over the corridor. Unlike the
+discrete solver's, the backups are compressed, so neither classic guarantee carries
+over: a compressed alpha is not a lower bound on what its policy earns, and a backup
+may lower the value at its own belief. The value at every belief of the set never
+decreases only because a stage keeps the old alpha where a backup would lower it
+(the keep rule), which is also why a lossy compression stalls: its backups are rejected.
 """
 
 from __future__ import annotations
@@ -15,9 +20,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import gaussian
-from ..primer.pomdp import perseus_stage
+from ..errors import InputError
+from ..primer.pomdp import StageRecord, perseus_loop, perseus_stage
 from .backup import AlphaSet, point_backup, project
-from .mixtures import Mixture, inner, mixture, padded
+from .mixtures import COMPRESSIONS, Mixture, inner, mixture, padded
 from .model import Corridor
 
 #: The initial alpha's Gaussian: centred on the corridor, this variance (sd 100 units),
@@ -25,18 +31,27 @@ from .model import Corridor
 INITIAL_VARIANCE = 1e4
 #: Components of the alpha-functions by default.
 ALPHA_COMPONENTS = 20
+#: How the backups are compressed by default (:data:`~apbi_lite.corridor.mixtures.COMPRESSIONS`).
+DEFAULT_COMPRESSION = "goldberger-roweis"
 
 
 @dataclass(frozen=True)
 class ContinuousSolution:
-    """The alpha set after each requested stage (``snapshots``), the last one, the mean
-    value over the beliefs after every stage, and the wall time of the solve."""
+    """The alpha set after each requested stage (``snapshots``), the last one, the loop's
+    record (mean value over the beliefs before and after each stage, rejected backups,
+    whether it converged), the compression and the wall time of the solve."""
 
     value_function: AlphaSet
     components: int
-    mean_values: np.ndarray
+    record: StageRecord
     seconds: float
+    compression: str = DEFAULT_COMPRESSION
     snapshots: dict[int, AlphaSet] = field(default_factory=dict)
+
+    @property
+    def mean_values(self) -> np.ndarray:
+        """The mean value over the beliefs before the first stage and after each."""
+        return self.record.mean_values
 
 
 def initial_alpha(model: Corridor) -> Mixture:
@@ -50,37 +65,46 @@ def initial_alpha(model: Corridor) -> Mixture:
 
 
 def _stage(model: Corridor, old: AlphaSet, beliefs: Mixture, values: np.ndarray, components: int,
-           rng: np.random.Generator) -> tuple[AlphaSet, np.ndarray]:
+           compression: str, rng: np.random.Generator) -> tuple[AlphaSet, np.ndarray, int]:
     """One :func:`perseus_stage` with Gaussian-mixture alphas (projections built once)."""
     projections = project(model, old.alphas)
 
     def backup(n: int) -> tuple[tuple[Mixture, int], np.ndarray]:
-        alpha, action = point_backup(model, projections, beliefs[n], components)
+        alpha, action = point_backup(model, projections, beliefs[n], components, compression)
         return (alpha, action), inner(beliefs, alpha[None])
 
     def keep(n: int) -> tuple[tuple[Mixture, int], np.ndarray]:
         j = old.best(beliefs[n])
         return (old.alphas[j], int(old.actions[j])), inner(beliefs, old.alphas[j][None])
 
-    chosen, values = perseus_stage(values, backup, keep, rng)
-    return AlphaSet(padded([c[0] for c in chosen], components), np.array([c[1] for c in chosen])), values
+    chosen, values, rejected = perseus_stage(values, backup, keep, rng)
+    return (AlphaSet(padded([c[0] for c in chosen], components), np.array([c[1] for c in chosen])), values,
+            rejected)
 
 
 def solve(model: Corridor, beliefs: Mixture, components: int = ALPHA_COMPONENTS, iterations: int = 60,
           seed: int = 0, snapshots: tuple[int, ...] = (),
-          progress: Callable[[int, int, int], None] | None = None) -> ContinuousSolution:
-    """Perseus for ``iterations`` stages over ``beliefs`` (a set (N, Kb)), alphas of at most
-    ``components`` components; ``progress(stage, stages, alphas)`` after each stage."""
+          progress: Callable[[int, int, int], None] | None = None, tolerance: float | None = None,
+          compression: str = DEFAULT_COMPRESSION) -> ContinuousSolution:
+    """Perseus over ``beliefs`` (a set (N, Kb)), alphas of at most ``components``
+    components compressed by ``compression``, until the largest change of value at a
+    belief in a stage is below ``tolerance`` (None: never early) or for ``iterations``
+    stages; ``progress(stage, stages, alphas)`` after each stage."""
+    if compression not in COMPRESSIONS:
+        raise InputError("compression", f"must be one of {', '.join(COMPRESSIONS)}, got {compression!r}")
     start = time.perf_counter()
     rng = np.random.default_rng(seed)
-    current = AlphaSet(padded([initial_alpha(model)], components), np.zeros(1, dtype=int))
-    values = current.values(beliefs)
-    means, kept = [float(values.mean())], {}
-    for stage in range(iterations):
-        current, values = _stage(model, current, beliefs, values, components, rng)
-        means.append(float(values.mean()))
-        if stage + 1 in snapshots:
-            kept[stage + 1] = current
+    first = AlphaSet(padded([initial_alpha(model)], components), np.zeros(1, dtype=int))
+    kept: dict[int, AlphaSet] = {}
+
+    def stage(current: AlphaSet, values: np.ndarray) -> tuple[AlphaSet, np.ndarray, int]:
+        return _stage(model, current, beliefs, values, components, compression, rng)
+
+    def after(n: int, current: AlphaSet) -> None:
+        if n in snapshots:
+            kept[n] = current
         if progress:
-            progress(stage + 1, iterations, len(current))
-    return ContinuousSolution(current, components, np.array(means), time.perf_counter() - start, kept)
+            progress(n, iterations, len(current))
+
+    current, record = perseus_loop(stage, first, first.values(beliefs), iterations, tolerance, after)
+    return ContinuousSolution(current, components, record, time.perf_counter() - start, compression, kept)

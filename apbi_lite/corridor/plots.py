@@ -113,3 +113,19 @@ def plot_compression(model: Corridor, alpha: Mixture, components: list[int]) -> 
     ax.grid(alpha=0.3)
     fig.tight_layout()
     return fig
+
+
+def plot_stages(run: dict) -> plt.Figure:
+    """A run's figures (``apbi-lite corridor --json``): left, each solver's mean value over
+    the beliefs after every stage; right, the backups each stage rejected for the old alpha."""
+    fig, (values, rejected) = plt.subplots(1, 2, figsize=(12, 3.8))
+    for key, label in (("", f"continuous (K = {run['components']}, {run['compression']})"),
+                       ("discrete_", f"discrete ({run['grid_points']} points)")):
+        curve = np.array(run[f"{key}value_curve"])
+        values.plot(np.arange(len(curve))[1:], curve[1:], label=label)
+        rejected.plot(np.arange(1, len(curve)), run[f"{key}rejected"], label=label)
+    values.set(xlabel="Perseus stage", ylabel="mean value over the beliefs", title="value after each stage")
+    rejected.set(xlabel="Perseus stage", ylabel="rejected backups", title="backups kept as the old alpha")
+    values.legend(fontsize="small")
+    fig.tight_layout()
+    return fig

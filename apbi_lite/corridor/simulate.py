@@ -54,17 +54,23 @@ class Draws:
 @dataclass(frozen=True)
 class Episodes:
     """What happened in each run: states (runs, steps + 1), actions, observations and
-    rewards (runs, steps), and the discounted returns (runs,)."""
+    rewards (runs, steps), the discounted returns (runs,) and the discount gamma."""
 
     states: np.ndarray
     actions: np.ndarray
     observations: np.ndarray
     rewards: np.ndarray
     returns: np.ndarray
+    gamma: float
 
-    def mean_interval(self) -> tuple[float, tuple[float, float]]:
-        """The mean return and its 95% interval (:func:`mean_interval`)."""
-        return mean_interval(self.returns)
+    def mean_interval(self, steps: int | None = None) -> tuple[float, tuple[float, float]]:
+        """The mean return and its 95% interval (:func:`mean_interval`), over the first
+        ``steps`` steps of each run (None: all of them)."""
+        return mean_interval(self.returns if steps is None else self.returns_within(steps))
+
+    def returns_within(self, steps: int) -> np.ndarray:
+        """Each run's discounted return over its first ``steps`` steps: the same run cut short."""
+        return self.rewards[:, :steps] @ self.gamma ** np.arange(steps)
 
 
 def mean_interval(x: np.ndarray) -> tuple[float, tuple[float, float]]:
@@ -106,7 +112,7 @@ def run(model: Corridor, agent: Agent, randomness: Draws) -> Episodes:
             observations[i, t] = observe(model, s, randomness.pick[i, t])
             agent.observe(a, observations[i, t])
     returns = rewards @ model.gamma ** np.arange(steps)
-    return Episodes(states, actions, observations, rewards, returns)
+    return Episodes(states, actions, observations, rewards, returns, model.gamma)
 
 
 class ContinuousAgent:

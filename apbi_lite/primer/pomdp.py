@@ -372,7 +372,7 @@ def pbvi(model: DiscretePOMDP, beliefs: np.ndarray, horizon: int, expansions: in
 
 def perseus_stage(old_values: np.ndarray, backup: Callable[[int], tuple[Any, np.ndarray]],
                   keep: Callable[[int], tuple[Any, np.ndarray]],
-                  rng: np.random.Generator) -> tuple[list[Any], np.ndarray]:
+                  rng: np.random.Generator) -> tuple[list[Any], np.ndarray, int]:
     """One stage of Perseus (Spaan & Vlassis 2005), for any representation of alphas.
 
     ``old_values[n]`` is V_n at belief n. Until every belief is improved: back up a
@@ -382,21 +382,68 @@ def perseus_stage(old_values: np.ndarray, backup: Callable[[int], tuple[Any, np.
     its old value counts as improved. "Lowers" and "reaches" allow
     :data:`apbi_lite.ties.TIE_TOLERANCE` (:func:`~apbi_lite.ties.reaches`), so that which
     beliefs are left, and so the random order, does not hang on rounding. Returns the new
-    alphas (the set of V_{n+1}) and the values of V_{n+1} at the beliefs, which are never
-    below ``old_values`` by more than that."""
+    alphas (the set of V_{n+1}), the values of V_{n+1} at the beliefs, which are never
+    below ``old_values`` by more than that (the keep rule's doing, not the backup's), and
+    how many backups were rejected for the old alpha."""
     new_values = np.full(len(old_values), -np.inf)
     alphas: list[Any] = []
     todo = np.ones(len(old_values), dtype=bool)
+    rejected = 0
     while todo.any():
         n = int(rng.choice(np.flatnonzero(todo)))
         alpha, values = backup(n)
         if not reaches(values[n], old_values[n]):
             alpha, values = keep(n)
+            rejected += 1
         alphas.append(alpha)
         new_values = np.maximum(new_values, values)
         todo &= ~reaches(new_values, old_values)
         todo[n] = False  # even if recomputing the old alpha's value there rounded it down
-    return alphas, new_values
+    return alphas, new_values, rejected
+
+
+@dataclass(frozen=True)
+class StageRecord:
+    """What a Perseus loop did stage by stage: the mean value over the belief set before
+    the first stage and after each (``mean_values``, one longer than ``rejected``), the
+    backups each stage rejected for the old alpha, the largest change of value at a
+    belief in the last stage, and whether that fell below the tolerance (``converged``)."""
+
+    mean_values: np.ndarray
+    rejected: np.ndarray
+    last_change: float
+    converged: bool
+
+    @property
+    def stages(self) -> int:
+        """The stages the loop ran."""
+        return len(self.rejected)
+
+
+def perseus_loop(stage: Callable[[Any, np.ndarray], tuple[Any, np.ndarray, int]], start: Any,
+                 values: np.ndarray, max_stages: int, tolerance: float | None,
+                 progress: Callable[[int, Any], None] | None = None) -> tuple[Any, StageRecord]:
+    """Perseus's outer loop, for any representation of alphas: ``stage(current, values)``
+    (one :func:`perseus_stage`) gives the next value function, its values at the beliefs
+    and its rejected backups. Stop when the largest change of value at a belief in a stage
+    is below ``tolerance`` (None or 0: never early), or after ``max_stages``. A stage that
+    rejects every backup changes no value and so stops the loop too, although the next
+    stage, from the smaller set it kept, may differ. ``progress(stage,
+    current)`` after each stage. Returns the last value function and the record."""
+    current, means, rejected = start, [float(values.mean())], []
+    change, converged = np.inf, False
+    for n in range(max_stages):
+        current, new_values, r = stage(current, values)
+        change = float(np.max(np.abs(new_values - values)))
+        values = new_values
+        means.append(float(values.mean()))
+        rejected.append(r)
+        if progress:
+            progress(n + 1, current)
+        if tolerance is not None and change < tolerance:
+            converged = True
+            break
+    return current, StageRecord(np.array(means), np.array(rejected, dtype=int), change, converged)
 
 
 def _backups_at(model: DiscretePOMDP, alphas: np.ndarray, beliefs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -407,13 +454,16 @@ def _backups_at(model: DiscretePOMDP, alphas: np.ndarray, beliefs: np.ndarray) -
                   for a in range(nA)]).transpose(0, 1, 3, 2) * model.gamma  # (a, o, i, s)
     scores = (beliefs @ g.reshape(-1, len(model.states)).T).reshape(len(beliefs), nA, nO, len(alphas))
     choice = first_best(scores)  # (n, a, o)
-    per_action = model.R.T[None] + g[np.arange(nA)[None, :, None], np.arange(nO)[None, None, :], choice].sum(axis=2)
-    root = first_best(np.einsum("nas,ns->na", per_action, beliefs), axis=1)
-    return per_action[np.arange(len(beliefs)), root], root
+    q = beliefs @ model.R + np.take_along_axis(scores, choice[..., None], axis=3)[..., 0].sum(axis=2)  # (n, a)
+    root = first_best(q, axis=1)
+    # only the root action's vector is built: R(., a) + sum_o g[a, o, choice[n, a, o]]
+    picked = g[root[:, None], np.arange(nO)[None, :], choice[np.arange(len(beliefs)), root]]  # (n, o, s)
+    return model.R.T[root] + picked.sum(axis=1), root
 
 
 def _perseus_stage_discrete(model: DiscretePOMDP, alphas: np.ndarray, actions: np.ndarray, beliefs: np.ndarray,
-                            values: np.ndarray, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                            values: np.ndarray, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                                                   int]:
     """One :func:`perseus_stage` with alpha-vectors: every belief's backup is computed at
     once (they all depend on the old set only), the stage then picks among them."""
     vectors, roots = _backups_at(model, alphas, beliefs)
@@ -424,27 +474,38 @@ def _perseus_stage_discrete(model: DiscretePOMDP, alphas: np.ndarray, actions: n
         j = int(first_best(old[n]))
         return (alphas[j], int(actions[j])), old[:, j]
 
-    chosen, values = perseus_stage(values, lambda n: ((vectors[n], int(roots[n])), table[:, n]), keep, rng)
-    return np.array([c[0] for c in chosen]), np.array([c[1] for c in chosen]), values
+    chosen, values, rejected = perseus_stage(values, lambda n: ((vectors[n], int(roots[n])), table[:, n]), keep, rng)
+    return np.array([c[0] for c in chosen]), np.array([c[1] for c in chosen]), values, rejected
+
+
+def perseus_run(model: DiscretePOMDP, beliefs: np.ndarray, max_stages: int, tolerance: float | None = None,
+                seed: int = 0, progress: Callable[[int, int], None] | None = None
+                ) -> tuple[np.ndarray, np.ndarray, StageRecord]:
+    """Perseus, randomized point-based value iteration (Spaan & Vlassis 2005): stages of
+    :func:`perseus_stage` over ``beliefs`` from the lower bound alpha_0 = min R / (1 - gamma)
+    everywhere, until the largest change of value at a belief in a stage is below
+    ``tolerance`` or for ``max_stages`` (:func:`perseus_loop`). Each stage backs up only as
+    many beliefs as it takes to improve all of them, so the value at every belief never
+    decreases. Returns the alpha-vectors, the action of each and the stages' record;
+    ``progress(stage, max_stages)`` is called after each stage."""
+    beliefs = model.check_beliefs(beliefs, "beliefs").reshape(-1, len(model.states))
+    rng = np.random.default_rng(seed)
+    start = (np.full((1, len(model.states)), model.R.min() / (1 - model.gamma)), np.zeros(1, dtype=int))
+    stages = _check_horizon(max_stages, "iterations")
+
+    def stage(current: tuple[np.ndarray, np.ndarray], values: np.ndarray):
+        alphas, actions, values, rejected = _perseus_stage_discrete(model, *current, beliefs, values, rng)
+        return (alphas, actions), values, rejected
+
+    (alphas, actions), record = perseus_loop(stage, start, value(start[0], beliefs), stages, tolerance,
+                                             progress and (lambda n, _: progress(n, stages)))
+    return alphas, actions, record
 
 
 def perseus(model: DiscretePOMDP, beliefs: np.ndarray, iterations: int, seed: int = 0,
             progress: Callable[[int, int], None] | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Perseus, randomized point-based value iteration (Spaan & Vlassis 2005): ``iterations``
-    stages of :func:`perseus_stage` over ``beliefs``, from the lower bound
-    alpha_0 = min R / (1 - gamma) everywhere. Each stage backs up only as many beliefs as
-    it takes to improve all of them, so the value at every belief never decreases.
-    Returns the alpha-vectors and the action of each; ``progress(stage, stages)`` is
-    called after each stage."""
-    beliefs = model.check_beliefs(beliefs, "beliefs").reshape(-1, len(model.states))
-    rng = np.random.default_rng(seed)
-    alphas = np.full((1, len(model.states)), model.R.min() / (1 - model.gamma))
-    actions = np.zeros(1, dtype=int)
-    values = value(alphas, beliefs)
-    for stage in range(_check_horizon(iterations, "iterations")):
-        alphas, actions, values = _perseus_stage_discrete(model, alphas, actions, beliefs, values, rng)
-        if progress:
-            progress(stage + 1, iterations)
+    """:func:`perseus_run` for exactly ``iterations`` stages: the alpha-vectors and their actions."""
+    alphas, actions, _ = perseus_run(model, beliefs, iterations, None, seed, progress)
     return alphas, actions
 
 

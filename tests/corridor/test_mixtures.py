@@ -87,3 +87,34 @@ def test_compression_recovers_well_separated_clusters_and_improves_with_k():
     errors = [np.abs(density(compress(f, k), s) - density(f, s)).max() for k in (1, 2, 4)]
     assert errors[0] > errors[1] > errors[2]
     assert errors[2] < 0.01 * np.abs(density(f, s)).max()
+
+
+def test_least_squares_weights_are_the_l2_projection_computed_on_a_grid():
+    # the reference: least squares of f's values on a fine grid against the clusters'
+    # Gaussians there, rows weighted by the square root of the trapezoid rule's weights
+    f = random_mixture(40, signed=True)
+    projected = compress(f, 6, method="least-squares")
+    s = np.linspace(-80, 80, 40001)
+    root = np.sqrt(np.full(len(s), s[1] - s[0]))
+    basis = np.stack([density(mixture([1.0], [m], [v]), s) for m, v in zip(projected.means, projected.variances)], 1)
+    reference = np.linalg.lstsq(basis * root[:, None], density(f, s) * root, rcond=None)[0]
+    assert np.allclose(projected.weights, reference, rtol=1e-6, atol=1e-8)
+
+
+def test_least_squares_leaves_a_residual_orthogonal_to_the_clusters_and_summed_weights_do_not():
+    f = random_mixture(40, signed=True)
+    grid = np.linspace(-80, 80, 40001)
+
+    def residual_overlaps(g):  # <f - g, N_c> for each cluster Gaussian c, by quadrature
+        rest = mixture(np.concatenate([f.weights, -g.weights]), np.concatenate([f.means, g.means]),
+                       np.concatenate([f.variances, g.variances]))
+        return np.array([quadrature_inner(rest, mixture([1.0], [m], [v]), grid) for m, v in zip(g.means, g.variances)])
+
+    def l2_error(g):
+        return np.sqrt(by_quad(f, f) - 2 * by_quad(f, g) + by_quad(g, g))
+
+    projected, summed = compress(f, 6, method="least-squares"), compress(f, 6)
+    assert np.allclose(projected.means, summed.means) and np.allclose(projected.variances, summed.variances)
+    scale = np.abs(residual_overlaps(summed)).max()
+    assert np.abs(residual_overlaps(projected)).max() < 1e-6 * scale  # the negative control is not orthogonal
+    assert l2_error(projected) < l2_error(summed)
