@@ -156,8 +156,9 @@ class Comparison:
         return report(self.to_dict())
 
 
-def report(d: dict[str, Any]) -> str:
-    """A comparison's figures (:meth:`Comparison.to_dict`, or a recorded run) as a few lines of text."""
+def report(d: dict[str, Any], seconds: bool = True) -> str:
+    """A comparison's figures (:meth:`Comparison.to_dict`, or a recorded run) as a few lines
+    of text (``seconds``: with the solve times, which say little of a run recorded elsewhere)."""
 
     def ci(key: str) -> str:
         lo, hi = d[f"{key}_ci"]
@@ -176,7 +177,7 @@ def report(d: dict[str, Any]) -> str:
         f"{'mean return, ' + str(d['long_steps']) + ' steps':34}{ci('long_return'):>40}"
         f"{ci('discrete_long_return'):>26}",
         f"{'alpha-functions / -vectors':34}{d['alphas']:40d}{d['discrete_alphas']:26d}",
-        f"{'solve time (s)':34}{d['solve_s']:40.1f}{d['discrete_solve_s']:26.1f}",
+        *([f"{'solve time (s)':34}{d['solve_s']:40.1f}{d['discrete_solve_s']:26.1f}"] if seconds else []),
         f"gamma^{d['steps']} = {d['discount_at_steps']:.3f}; random policy's {d['steps']}-step mean return "
         f"{ci('random_return').strip()}; values correlate at "
         f"{d['value_correlation']:.3f} over the beliefs",
