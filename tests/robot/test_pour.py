@@ -409,10 +409,11 @@ def test_a_pour_50_mm_off_lands_outside_in_both_verdicts():
     from apbi_lite.robot.physics import simulate_pour
 
     off = plan_pour({"x": 37.0, "y": -8.0, "z": 40.0})  # 50 mm off in y
-    # the sheet, as wide as the crest (up to 48 mm), reaches the opening with its near edge
+    # the sheet, as wide as the crest (up to 48 mm), reaches the opening with its near edge:
+    # 18.5% lands in (the quasi-static stream's 0% before the reservoir model)
     assert 0.0 < off.outcome.landed_share < 0.5 and not off.outcome.lands_in_glass
     # the spheres leave as a sheet as wide as the mouth, whose near edge reaches the
-    # opening: 16 of 60 land in (the lock's MuJoCo 4.2.0; 19 with 4.1.0), a miss by the verdict's 90%
+    # opening: 18 of 60 land in (the lock's MuJoCo 4.2.0), a miss by the verdict's 90%
     assert simulate_pour(off, particles=60).share < 0.5
 
 
