@@ -12,8 +12,10 @@ compares) but no widget state: that is saved only into the book's pages.
 from __future__ import annotations
 
 import argparse
+import atexit
 import html
 import json
+import logging
 import os
 import re
 import shutil
@@ -111,6 +113,30 @@ def poll_in_slices(channel: Any) -> None:
     channel.get_msg = sliced
 
 
+#: nbclient's logger: silent, because execute reports its failures itself.
+QUIET = logging.getLogger("apbi_lite.book.nbclient")
+QUIET.addHandler(logging.NullHandler())
+QUIET.propagate = False
+
+
+def kernel_config(sockets: Path) -> Any:
+    """A kernel that listens on Unix sockets inside ``sockets`` rather than on TCP ports:
+    jupyter_client picks a TCP port by binding it and letting it go, and another process
+    (a second kernel, a meshcat server) can take it before the kernel binds it, which
+    kills the kernel at start-up ("Address already in use")."""
+    from traitlets.config import Config
+
+    return Config({"KernelManager": {"transport": "ipc", "ip": str(sockets / "kernel"),
+                                     "connection_file": str(sockets / "kernel.json")}})
+
+
+def kernel_error(stderr: str) -> str:
+    """The error a kernel printed as it died: the last ``SomeError: ...`` line, else its last line."""
+    lines = stderr.strip().splitlines()
+    errors = [line for line in lines if re.match(r"[\w.]+(Error|Exception): ", line)]
+    return (errors or lines or [""])[-1]
+
+
 def execute(nb: nbformat.NotebookNode, cwd: Path, store_widget_state: bool = False,
             env: dict[str, str] | None = None) -> nbformat.NotebookNode:
     """Run every cell in a fresh kernel (its environment ours, updated with ``env``); a
@@ -128,21 +154,31 @@ def execute(nb: nbformat.NotebookNode, cwd: Path, store_widget_state: bool = Fal
         assert client.kc is not None
         poll_in_slices(client.kc.shell_channel)
 
-    # nbclient always records widget state: its Output-widget mimic writes what an Output
-    # widget captures (an explorer's figure) into that state and raises KeyError when it is
-    # off. The state is dropped below when it is not wanted.
-    client = NotebookClient(nb, timeout=TIMEOUT_S, kernel_name=KERNEL, resources={"metadata": {"path": str(cwd)}},
-                            store_widget_state=True, record_timing=False, on_cell_start=on_cell_start,
-                            on_notebook_start=on_notebook_start,
-                            extra_arguments=["--IPKernelApp.log_level=ERROR"])  # no start-up chatter
-    try:
-        client.execute(env={**os.environ, **(env or {})})
-    except (CellExecutionError, CellTimeoutError, DeadKernelError) as error:
-        if isinstance(error, CellExecutionError):
-            what = ": ".join(filter(None, (error.ename, error.evalue)))
-        else:
-            what = str(error)
-        raise NotebookFailed(f"cell {running + 1}: {what.strip().splitlines()[0]}") from error
+    with tempfile.TemporaryDirectory(prefix="apbi-kernel-") as sockets:
+        # nbclient always records widget state: its Output-widget mimic writes what an
+        # Output widget captures (an explorer's figure) into that state and raises KeyError
+        # when it is off. The state is dropped below when it is not wanted.
+        client = NotebookClient(nb, timeout=TIMEOUT_S, kernel_name=KERNEL,
+                                resources={"metadata": {"path": str(cwd)}}, config=kernel_config(Path(sockets)),
+                                store_widget_state=True, record_timing=False, on_cell_start=on_cell_start,
+                                on_notebook_start=on_notebook_start,
+                                extra_arguments=["--IPKernelApp.log_level=ERROR"],  # no start-up chatter
+                                log=QUIET)  # its one error, the kernel's death, is ours to report
+        stderr_path = Path(sockets) / "stderr.txt"  # the kernel's own start-up errors, for the message
+        try:
+            with stderr_path.open("w") as stderr:
+                client.execute(env={**os.environ, **(env or {})}, stderr=stderr)
+        except (CellExecutionError, CellTimeoutError, DeadKernelError) as error:
+            if isinstance(error, CellExecutionError):
+                what = ": ".join(filter(None, (error.ename, error.evalue)))
+            else:
+                what = str(error)
+            raise NotebookFailed(f"cell {running + 1}: {what.strip().splitlines()[0]}") from error
+        except RuntimeError as error:  # jupyter_client's "Kernel died before replying to kernel_info"
+            # nbclient has shut the kernel down already, but leaves its exit hook to do it again
+            atexit.unregister(client._cleanup_kernel)
+            raise NotebookFailed(f"the kernel did not start: {kernel_error(stderr_path.read_text()) or error}"
+                                 ) from error
     if not store_widget_state:
         nb.metadata.pop("widgets", None)
     return nb

@@ -5,6 +5,7 @@ kernel runs it, so a test counts executions. The package's source is a stand-in 
 (book_cache.PACKAGE), so a test can change it, and the book's scripts are stubs.
 """
 
+import json
 import os
 import re
 import subprocess
@@ -182,6 +183,25 @@ def test_a_failing_notebook_leaves_no_book_and_exits_with_one_line(tmp_path):
     assert done.stderr == "book: 02_bad.ipynb: cell 3: ZeroDivisionError: division by zero\n"
     assert "01_good.ipynb  executed" in done.stdout and "02_bad.ipynb  FAILED" in done.stdout
     assert [p.name for p in out.parent.iterdir()] == [".jupyter-cache"]
+
+
+def test_kernels_listen_on_private_unix_sockets_so_no_other_process_can_take_their_ports(tmp_path):
+    # Over TCP, jupyter_client lets each chosen port go before the kernel binds it; in CI a
+    # parallel kernel took one first and the book failed ("Address already in use").
+    nb = new_notebook(cells=[new_code_cell("from ipykernel import get_connection_info\nprint(get_connection_info())")])
+    printed = book.execute(nb, tmp_path).cells[0].outputs[0]["text"]
+    info = json.loads(printed)
+    assert info["transport"] == "ipc"
+    assert Path(info["ip"]).parent.name.startswith("apbi-kernel-")
+    assert not Path(info["ip"]).parent.exists(), "the sockets' folder goes with the kernel"
+
+
+def test_a_kernel_that_cannot_start_fails_in_one_line_and_its_own_errors_stay_out_of_the_terminal(tmp_path, capfd):
+    nb = new_notebook(cells=[new_code_cell("x = 1")])
+    with pytest.raises(book_cache.NotebookFailed,
+                       match=r"^the kernel did not start: ModuleNotFoundError: No module named 'encodings'$"):
+        book.execute(nb, tmp_path, env={"PYTHONHOME": str(tmp_path / "nowhere")})  # its Python cannot start
+    assert capfd.readouterr().err == ""
 
 
 def test_widget_state_survives_the_cache(tmp_path, js_modules):

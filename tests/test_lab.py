@@ -27,6 +27,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 import urllib.request
 from functools import partial
@@ -151,12 +152,15 @@ def lab(tmp_path_factory, browser):
         target.parent.mkdir(parents=True, exist_ok=True)
         target.write_text(json.dumps(value))
     port, token = free_port(), secrets.token_hex(16)
+    # Its kernels listen on Unix sockets, as the book's do (apbi_lite.book.kernel_config), in
+    # a folder short enough for a socket's path (at most 107 bytes) under any pytest basetemp.
+    runtime = Path(tempfile.mkdtemp(prefix="lab-"))
     env = {**os.environ, **COMMITTED_ENV, "JUPYTERLAB_SETTINGS_DIR": str(settings),
-           "JUPYTERLAB_WORKSPACES_DIR": str(home / "ws"), "JUPYTER_RUNTIME_DIR": str(home / "runtime"),
+           "JUPYTERLAB_WORKSPACES_DIR": str(home / "ws"), "JUPYTER_RUNTIME_DIR": str(runtime),
            "PYTHONPATH": str(ROOT), MARKER: token}
     command = [sys.executable, "-m", "jupyter", "lab", "--no-browser", "--ip=127.0.0.1", f"--port={port}",
                "--ServerApp.port_retries=0", f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={folder}",
-               "--LabApp.expose_app_in_browser=True", "--LabApp.news_url=",
+               "--KernelManager.transport=ipc", "--LabApp.expose_app_in_browser=True", "--LabApp.news_url=",
                "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"]
     if os.geteuid() == 0:
         command.append("--allow-root")
@@ -179,6 +183,7 @@ def lab(tmp_path_factory, browser):
     finally:
         server.stop()
         log.close()
+        shutil.rmtree(runtime, ignore_errors=True)
 
 
 #: Where the page may load from: this machine (the lab's server, and a kernel's own servers
