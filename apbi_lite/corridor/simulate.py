@@ -8,9 +8,12 @@ at s pays r_a(s); a run's return is sum_t gamma^t r_t. All randomness of a batch
 from one seed (:func:`draws`), so every policy meets the same starts and the same noise
 (common random numbers), and a policy's returns are reproducible.
 
-A policy is an agent with ``reset()``, ``act() -> action`` and ``observe(action,
-observation)``: :class:`ContinuousAgent` (Gaussian-mixture belief, alpha-functions),
-:class:`DiscreteAgent` (grid belief, alpha-vectors) and :class:`RandomAgent`.
+A policy is an agent that acts in every run of a batch at once, each run with its own
+belief: ``reset(runs, steps)``, ``act() -> actions`` and ``observe(actions,
+observations)``, one entry per run. The runs step together, so the simulator's own work
+(rewards, moves, observations) is one array operation a step rather than one per run:
+:class:`ContinuousAgent` (Gaussian-mixture belief, alpha-functions), :class:`DiscreteAgent`
+(grid belief, alpha-vectors) and :class:`RandomAgent`.
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ from typing import Protocol
 
 import numpy as np
 
-from ..primer.pomdp import DiscretePOMDP, belief_update
+from ..primer.pomdp import DiscretePOMDP
 from ..ties import first_best
 from .backup import AlphaSet
 from .belief import BELIEF_COMPONENTS, update
@@ -35,11 +38,11 @@ RUNS = 100
 
 
 class Agent(Protocol):
-    """A policy that keeps its own belief: start over, choose, and hear what happened."""
+    """A policy over a batch of runs, a belief per run: start over, choose, and hear what happened."""
 
-    def reset(self) -> None: ...
-    def act(self) -> int: ...
-    def observe(self, action: int, observation: int) -> None: ...
+    def reset(self, runs: int, steps: int) -> None: ...
+    def act(self) -> np.ndarray: ...
+    def observe(self, actions: np.ndarray, observations: np.ndarray) -> None: ...
 
 
 @dataclass(frozen=True)
@@ -89,28 +92,37 @@ def draws(model: Corridor, runs: int = RUNS, steps: int = STEPS, seed: int = 0) 
     return Draws(np.clip(start, *model.bounds), rng.standard_normal((runs, steps)), rng.random((runs, steps)))
 
 
-def observe(model: Corridor, s: float, u: float) -> int:
-    """The observation at state ``s`` picked by the uniform ``u``."""
-    p = model.observation_likelihoods(np.array([s]))[:, 0]
-    return min(int(np.searchsorted(np.cumsum(p / p.sum()), u, side="right")), len(p) - 1)
+def observe(model: Corridor, s: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """The observation at each state of ``s`` picked by the uniform beside it in ``u``:
+    the first o whose cumulative probability p(0 | s) + ... + p(o | s) exceeds u."""
+    p = model.observation_likelihoods(s)  # (observations, states)
+    cumulative = np.cumsum(p / p.sum(axis=0), axis=0)
+    return np.minimum((cumulative <= u).sum(axis=0), len(p) - 1)
+
+
+def rewards_at(model: Corridor, actions: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """r_a(s) for each pair of ``actions`` and states ``s``."""
+    out = np.zeros(len(s))
+    for a in np.unique(actions):
+        taken = actions == a
+        out[taken] = density(model.rewards[a], s[taken])
+    return out
 
 
 def run(model: Corridor, agent: Agent, randomness: Draws) -> Episodes:
-    """Every run of ``randomness`` with ``agent`` choosing the actions."""
+    """Every run of ``randomness`` with ``agent`` choosing the actions, the runs side by side."""
     runs, steps = randomness.noise.shape
     states, rewards = np.zeros((runs, steps + 1)), np.zeros((runs, steps))
     actions, observations = np.zeros((runs, steps), dtype=int), np.zeros((runs, steps), dtype=int)
-    for i in range(runs):
-        agent.reset()
-        s = states[i, 0] = randomness.start[i]
-        for t in range(steps):
-            a = actions[i, t] = agent.act()
-            rewards[i, t] = float(density(model.rewards[a], s))
-            s = float(np.clip(s + model.shifts[a] + np.sqrt(model.transition_variances[a]) * randomness.noise[i, t],
-                              *model.bounds))
-            states[i, t + 1] = s
-            observations[i, t] = observe(model, s, randomness.pick[i, t])
-            agent.observe(a, observations[i, t])
+    agent.reset(runs, steps)
+    s = states[:, 0] = randomness.start
+    for t in range(steps):
+        a = actions[:, t] = agent.act()
+        rewards[:, t] = rewards_at(model, a, s)
+        s = states[:, t + 1] = np.clip(s + model.shifts[a] + np.sqrt(model.transition_variances[a])
+                                       * randomness.noise[:, t], *model.bounds)
+        observations[:, t] = observe(model, s, randomness.pick[:, t])
+        agent.observe(a, observations[:, t])
     returns = rewards @ model.gamma ** np.arange(steps)
     return Episodes(states, actions, observations, rewards, returns, model.gamma)
 
@@ -120,19 +132,21 @@ class ContinuousAgent:
 
     def __init__(self, model: Corridor, value_function: AlphaSet, components: int = BELIEF_COMPONENTS):
         self.model, self.value_function, self.components = model, value_function, components
-        self.belief = model.start
+        self.beliefs = [model.start]
 
-    def reset(self) -> None:
-        """Back to the start belief."""
-        self.belief = self.model.start
+    def reset(self, runs: int, steps: int) -> None:
+        """Every run back to the start belief."""
+        self.beliefs = [self.model.start] * runs
 
-    def act(self) -> int:
-        """The action of the alpha-function best at the belief."""
-        return int(self.value_function.actions[self.value_function.best(self.belief)])
+    def act(self) -> np.ndarray:
+        """In each run, the action of the alpha-function best at its belief."""
+        vf = self.value_function
+        return np.array([vf.actions[vf.best(b)] for b in self.beliefs])
 
-    def observe(self, action: int, observation: int) -> None:
-        """The closed-form belief update, compressed to ``components``."""
-        self.belief = update(self.model, self.belief, action, observation, self.components)
+    def observe(self, actions: np.ndarray, observations: np.ndarray) -> None:
+        """The closed-form belief update of each run, compressed to ``components``."""
+        self.beliefs = [update(self.model, b, int(a), int(o), self.components)
+                        for b, a, o in zip(self.beliefs, actions, observations)]
 
 
 class DiscreteAgent:
@@ -142,19 +156,27 @@ class DiscreteAgent:
                  start: Mixture):
         self.pomdp, self.alphas, self.actions = pomdp, alphas, actions
         self.start = grid_beliefs(start, grid)
-        self.belief = self.start
+        self.beliefs = self.start[None]
 
-    def reset(self) -> None:
-        """Back to the start belief on the grid."""
-        self.belief = self.start
+    def reset(self, runs: int, steps: int) -> None:
+        """Every run back to the start belief on the grid: (runs, grid points)."""
+        self.beliefs = np.tile(self.start, (runs, 1))
 
-    def act(self) -> int:
-        """The action of the alpha-vector best at the belief."""
-        return int(self.actions[first_best(self.alphas @ self.belief)])
+    def act(self) -> np.ndarray:
+        """In each run, the action of the alpha-vector best at its belief."""
+        return self.actions[first_best(self.beliefs @ self.alphas.T, axis=1)]
 
-    def observe(self, action: int, observation: int) -> None:
-        """Bayes' rule on the grid (the primer's belief update)."""
-        self.belief = belief_update(self.pomdp, self.belief, action, observation)
+    def observe(self, actions: np.ndarray, observations: np.ndarray) -> None:
+        """Bayes' rule on the grid in each run (the primer's ``belief_update``, the runs
+        that took the same action at once)."""
+        pomdp = self.pomdp
+        for a in np.unique(actions):
+            taken = actions == a
+            unnormalised = (self.beliefs[taken] @ pomdp.T[a]) * pomdp.Z[a][:, observations[taken]].T
+            total = unnormalised.sum(axis=1, keepdims=True)
+            if not np.all(total > 0):  # a numerical event, as in belief.update, not bad input
+                raise ZeroDivisionError("an observation has probability 0 from a run's grid belief")
+            self.beliefs[taken] = unnormalised / total
 
 
 class RandomAgent:
@@ -163,15 +185,18 @@ class RandomAgent:
     def __init__(self, actions: int, seed: int = 0):
         self.actions = actions
         self.rng = np.random.default_rng(seed)
+        self.drawn, self.step = np.zeros((0, 0), dtype=int), 0
 
-    def reset(self) -> None:
-        """Nothing to forget: the stream goes on, so runs differ."""
+    def reset(self, runs: int, steps: int) -> None:
+        """The batch's actions, drawn now run by run (the stream goes on, so batches differ)."""
+        self.drawn, self.step = self.rng.integers(self.actions, size=(runs, steps)), 0
 
-    def act(self) -> int:
-        """An action drawn uniformly."""
-        return int(self.rng.integers(self.actions))
+    def act(self) -> np.ndarray:
+        """Each run's action at this step, drawn uniformly."""
+        self.step += 1
+        return self.drawn[:, self.step - 1]
 
-    def observe(self, action: int, observation: int) -> None:
+    def observe(self, actions: np.ndarray, observations: np.ndarray) -> None:
         """Ignored: the policy keeps no belief."""
 
 
