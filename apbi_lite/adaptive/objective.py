@@ -54,11 +54,18 @@ class CountedObjective:
         for log_w, m, s in self._terms:
             if log_w.size == 0:
                 continue
-            z = (u[..., None] - m) / s
-            terms = log_w - 0.5 * z * z
+            # log_w - 0.5 z^2, z = (u - m) / s, then the log-sum-exp, in one array
+            # rewritten in place (the searches' largest arrays pass through here)
+            z = np.subtract(u[..., None], m)
+            z /= s
+            terms = np.multiply(z, 0.5)
+            terms *= z
+            np.subtract(log_w, terms, out=terms)
             top = terms.max(axis=-1)
             with np.errstate(invalid="ignore"):
-                lse = top + np.log(np.exp(terms - top[..., None]).sum(axis=-1))
+                terms -= top[..., None]
+                np.exp(terms, out=terms)
+                lse = top + np.log(terms.sum(axis=-1))
             best = np.maximum(best, np.where(np.isfinite(top), lse, -np.inf))
         return best
 

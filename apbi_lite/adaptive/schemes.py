@@ -77,28 +77,31 @@ class SearchTrace:
 
 
 class _Recorder:
-    """Collects a scheme's rounds so that the points it evaluates are the trace."""
+    """Collects a scheme's rounds so that the points it evaluates are the trace: written
+    into arrays of the whole budget as they come (joining the rounds anew at every round
+    cost a search more than its evaluations)."""
 
-    def __init__(self, problem: AxisProblem):
+    def __init__(self, problem: AxisProblem, seeds: int, budget: int):
         self.problem = problem
-        self.points: list[np.ndarray] = []
-        self.log_values: list[np.ndarray] = []
-        self.rounds: list[np.ndarray] = []
+        self.points, self.log_values = np.empty((seeds, budget)), np.empty((seeds, budget))
+        self.rounds = np.empty(budget, dtype=int)
+        self.spent, self.round = 0, 0
 
     def evaluate(self, x: np.ndarray) -> np.ndarray:
         x = np.clip(x, self.problem.lo, self.problem.hi)
         v = self.problem.objective(x)
-        self.rounds.append(np.full(x.shape[-1], len(self.points)))
-        self.points.append(x)
-        self.log_values.append(v)
+        done = slice(self.spent, self.spent + x.shape[-1])
+        self.points[:, done], self.log_values[:, done], self.rounds[done] = x, v, self.round
+        self.spent, self.round = done.stop, self.round + 1
         return v
 
     def so_far(self) -> tuple[np.ndarray, np.ndarray]:
-        return np.concatenate(self.points, axis=-1), np.concatenate(self.log_values, axis=-1)
+        """Every point evaluated so far and its log V (views: read, never written)."""
+        return self.points[:, :self.spent], self.log_values[:, :self.spent]
 
     def trace(self) -> SearchTrace:
         x, v = self.so_far()
-        return SearchTrace(x, v, np.concatenate(self.rounds))
+        return SearchTrace(x, v, self.rounds[:self.spent])
 
 
 def _uniform_sweep(u: np.ndarray, lo: float, hi: float) -> np.ndarray:
@@ -107,14 +110,20 @@ def _uniform_sweep(u: np.ndarray, lo: float, hi: float) -> np.ndarray:
     return lo + (np.arange(k) + u) * (hi - lo) / k
 
 
-def _belief_draws(problem: AxisProblem, uniforms: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _belief_points(problem: AxisProblem, uniforms: np.ndarray) -> np.ndarray:
     """Independent draws from the observers' belief on the axis (Definition 4's
     Gaussians, equal weight per observer, each truncated to the interval), one per row of
-    ``uniforms`` (..., k, 2); returns the points and log q, the density they came from."""
+    ``uniforms`` (..., k, 2)."""
     means, sds = problem.belief_means, problem.belief_sds
-    w0 = np.full(means.size, 1.0 / means.size)
-    x = draw_mixture(uniforms[..., 0], uniforms[..., 1], w0, means, sds, problem.lo, problem.hi)
-    return x, mixture_log_density(x, w0, means, sds, problem.lo, problem.hi)
+    return draw_mixture(uniforms[..., 0], uniforms[..., 1], np.full(means.size, 1.0 / means.size), means, sds,
+                        problem.lo, problem.hi)
+
+
+def _belief_draws(problem: AxisProblem, uniforms: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_belief_points` and log q, the density they came from."""
+    means, sds = problem.belief_means, problem.belief_sds
+    x = _belief_points(problem, uniforms)
+    return x, mixture_log_density(x, np.full(means.size, 1.0 / means.size), means, sds, problem.lo, problem.hi)
 
 
 def search_prior(problem: AxisProblem, budget: int, uniforms: np.ndarray) -> SearchTrace:
@@ -122,8 +131,8 @@ def search_prior(problem: AxisProblem, budget: int, uniforms: np.ndarray) -> Sea
     (the first stage of :func:`search_belief`, with no adaptive stage after it), one
     round; the pick is the best point drawn. Its first k points are ``belief``'s first
     round at a budget of 2k (the same uniforms), so the two compare seed by seed."""
-    rec = _Recorder(problem)
-    rec.evaluate(_belief_draws(problem, uniforms[:, :budget])[0])
+    rec = _Recorder(problem, len(uniforms), budget)
+    rec.evaluate(_belief_points(problem, uniforms[:, :budget]))
     return rec.trace()
 
 
@@ -140,18 +149,18 @@ def search_belief(problem: AxisProblem, budget: int, uniforms: np.ndarray, kerne
     proportional to that ratio, as wide as the narrowest observer's sd in round 1 and
     halving each round after. The pick is the best point evaluated.
     """
-    rec = _Recorder(problem)
+    rec = _Recorder(problem, len(uniforms), budget)
     sizes = round_sizes(budget, math.ceil(budget / 2), 5)
     lo, hi = problem.lo, problem.hi
     k = sizes[0]
-    x, log_q0 = _belief_draws(problem, uniforms[:, :k])
-    log_q = [log_q0]
+    log_q = np.empty((len(uniforms), budget))  # log q of each point evaluated, as rec holds them
+    x, log_q[:, :k] = _belief_draws(problem, uniforms[:, :k])
     rec.evaluate(x)
     start, width = k, 2.0 * float(problem.belief_sds.min())
     for k in sizes[1:]:
         width /= 2.0
         pts, log_v = rec.so_far()
-        log_w = log_v - np.concatenate(log_q, axis=-1)
+        log_w = log_v - log_q[:, :start]
         heaviest = _top(log_w, min(kernels, log_w.shape[-1]))
         pts, log_w = np.take_along_axis(pts, heaviest, axis=-1), np.take_along_axis(log_w, heaviest, axis=-1)
         top = log_w.max(axis=-1, keepdims=True)
@@ -161,7 +170,7 @@ def search_belief(problem: AxisProblem, budget: int, uniforms: np.ndarray, kerne
         kernel = np.full(pts.shape, width)
         u = uniforms[:, start:start + k]
         x = draw_mixture(u[..., 0], u[..., 1], w, pts, kernel, lo, hi)
-        log_q.append(mixture_log_density(x, w, pts, kernel, lo, hi))
+        log_q[:, start:start + k] = mixture_log_density(x, w, pts, kernel, lo, hi)
         rec.evaluate(x)
         start += k
     return rec.trace()
@@ -175,7 +184,7 @@ def search_refine(problem: AxisProblem, budget: int, uniforms: np.ndarray) -> Se
     the best point so far (clipped to the interval); the first window reaches one sweep
     stratum either side, and each next one reaches one stratum of the last window.
     """
-    rec = _Recorder(problem)
+    rec = _Recorder(problem, len(uniforms), budget)
     sizes = round_sizes(budget, math.ceil(budget / 3), 5)
     lo, hi = problem.lo, problem.hi
     k = sizes[0]
@@ -210,7 +219,7 @@ def search_cem(problem: AxisProblem, budget: int, uniforms: np.ndarray, elite_sh
     truncated to the interval. ``elite_share`` and ``smoothing`` were chosen on Table 1
     from a small grid (0.3 or 0.5; 0.5, 0.7 or 1).
     """
-    rec = _Recorder(problem)
+    rec = _Recorder(problem, len(uniforms), budget)
     sizes = round_sizes(budget, math.ceil(budget / 3), 5)
     lo, hi = problem.lo, problem.hi
     k = sizes[0]
