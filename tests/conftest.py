@@ -16,6 +16,7 @@ book or the JupyterLab server go to one worker together, so nothing is computed 
 """
 
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -202,6 +203,12 @@ def book_pages(built_book, browser):
     return {path.name: read_book_page(browser, path) for path in sorted(built_book.glob("*.html"))}
 
 
+#: Every URL but a file's. A pattern, not a predicate: playwright matches a pattern in its
+#: driver, while a predicate has every request (a page's scripts, fonts, figures) paused
+#: and sent to this process to be asked about.
+OFF_THIS_MACHINE_FILES = re.compile(r"^(?!file:)")
+
+
 def open_offline(browser, path: Path, settle_ms: int = 0):
     """Open a page with every non-file request refused, typeset its math (MathJax, if it
     has it) and wait ``settle_ms`` more (for scripts that start after the load); the page,
@@ -209,7 +216,7 @@ def open_offline(browser, path: Path, settle_ms: int = 0):
     load, console and script errors)."""
     context = browser.new_context()
     problems: list[str] = []
-    context.route(lambda url: not url.startswith("file:"),
+    context.route(OFF_THIS_MACHINE_FILES,
                   lambda route: (problems.append(f"network: {route.request.url}"), route.abort()))
     page = context.new_page()
     page.on("console", lambda m: m.type == "error" and problems.append(f"console: {m.text}"))

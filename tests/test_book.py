@@ -84,6 +84,17 @@ def test_a_failing_notebook_fails_the_build_and_leaves_no_book(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == [".jupyter-cache", "nb"]  # no partial book
 
 
+def test_a_page_opened_offline_has_every_request_off_the_machine_refused_and_named(browser, tmp_path):
+    page_file = tmp_path / "page.html"
+    page_file.write_text('<img src="https://example.invalid/a.png"><script src="http://127.0.0.1:9/b.js"></script>'
+                         '<img src="missing.png"><p>text</p>')
+    page, problems = open_offline(browser, page_file)
+    page.context.close()
+    assert "network: https://example.invalid/a.png" in problems
+    assert "network: http://127.0.0.1:9/b.js" in problems  # a book is read from files: this machine's servers too
+    assert any(p.startswith("missing file:") and p.endswith("missing.png") for p in problems)
+
+
 def test_the_shell_channel_is_polled_in_short_slices_until_the_timeout(monkeypatch):
     """A reply one poll missed is read by the next poll, not when the cell's timeout ends."""
     monkeypatch.setattr(book, "SHELL_POLL_S", 0.05)

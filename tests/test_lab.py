@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import secrets
 import shutil
 import signal
@@ -189,6 +190,9 @@ def lab(tmp_path_factory, browser):
 #: Where the page may load from: this machine (the lab's server, and a kernel's own servers
 #: such as notebook 07's meshcat viewer, which listen on 127.0.0.1 at ports of their own).
 LOCAL = "http://127.0.0.1:"
+#: Every URL but those: a pattern, matched in playwright's driver (a predicate would have
+#: every request of the lab, its scripts and its API calls, sent here to be asked about).
+OFF_THIS_MACHINE = re.compile(rf"^(?!{re.escape(LOCAL)})")
 
 
 class LabPage:
@@ -199,7 +203,7 @@ class LabPage:
     def __init__(self, browser, lab: Lab):
         self.context = browser.new_context(viewport={"width": 1400, "height": 1000})
         self.problems: list[str] = []
-        self.context.route(lambda url: not url.startswith(LOCAL),
+        self.context.route(OFF_THIS_MACHINE,
                            lambda route: (self.problems.append(f"network: {route.request.url}"), route.abort()))
         self.page = self.context.new_page()
         self.page.on("pageerror", lambda e: self.problems.append(f"script error: {e}"))
@@ -466,6 +470,13 @@ def test_the_students_copy_runs_in_jupyterlab_its_explorers_redraw_and_its_check
         alive = lab.record()
     assert alive == [], f"{path.name}: still running after its kernel was shut down: " \
                         f"{[' '.join(p.cmdline())[:120] for p in alive]}"
+
+
+def test_the_lab_page_refuses_and_names_every_request_off_this_machine(lab_page):
+    lab_page.problems.clear()
+    lab_page.page.evaluate("() => fetch('https://example.invalid/x.js').catch(() => null)")
+    lab_page.page.evaluate("() => fetch('/api/status').then(r => r.status)")  # the lab's own server: allowed
+    assert lab_page.problems == ["network: https://example.invalid/x.js"]
 
 
 def test_make_lab_binds_this_machine_only_and_allows_root_only_as_root():
