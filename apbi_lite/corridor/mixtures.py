@@ -120,8 +120,24 @@ def quadrature_inner(f: Mixture, g: Mixture, grid: np.ndarray) -> np.ndarray:
     grid = np.asarray(grid, dtype=float)
     spacing = np.diff(grid)
     weights = np.concatenate([spacing[:1], spacing[1:] + spacing[:-1], spacing[-1:]]) / 2
-    weighted = density(f, grid) * weights
-    return np.matmul(weighted[..., None, :], density(g, grid)[..., :, None])[..., 0, 0]
+    weighted = _density_in_blocks(f, grid) * weights
+    return np.matmul(weighted[..., None, :], _density_in_blocks(g, grid)[..., :, None])[..., 0, 0]
+
+
+#: Elements of (mixtures, points, components) taken at a time by :func:`_density_in_blocks`.
+BLOCK_ELEMENTS = 2 ** 20
+
+
+def _density_in_blocks(f: Mixture, s: np.ndarray) -> np.ndarray:
+    """:func:`density` on a grid ``s`` (one-dimensional), a few of f's mixtures at a time:
+    the same numbers, without arrays of tens of MB each step of the way (a fine
+    quadrature grid against a set of alphas made them, and their first use cost more
+    than the arithmetic)."""
+    lead = f.weights.shape[:-1]
+    rows = f.weights.reshape(-1, f.components), f.means.reshape(-1, f.components), f.variances.reshape(-1, f.components)
+    step = max(1, BLOCK_ELEMENTS // (len(s) * f.components))
+    blocks = [density(Mixture(*(r[i:i + step] for r in rows)), s) for i in range(0, len(rows[0]), step)]
+    return np.concatenate(blocks).reshape(*lead, len(s))
 
 
 def product(f: Mixture, g: Mixture) -> Mixture:

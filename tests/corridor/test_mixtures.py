@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+from apbi_lite.corridor import mixtures
 from apbi_lite.corridor.mixtures import (
     Mixture,
     compress,
@@ -118,3 +119,11 @@ def test_least_squares_leaves_a_residual_orthogonal_to_the_clusters_and_summed_w
     scale = np.abs(residual_overlaps(summed)).max()
     assert np.abs(residual_overlaps(projected)).max() < 1e-6 * scale  # the negative control is not orthogonal
     assert l2_error(projected) < l2_error(summed)
+
+
+def test_the_quadrature_takes_its_densities_a_few_mixtures_at_a_time_with_the_same_numbers(monkeypatch):
+    rng = np.random.default_rng(4)
+    f = Mixture(rng.normal(size=(3, 4, 5)), rng.normal(size=(3, 4, 5)), rng.uniform(0.1, 2, size=(3, 4, 5)))
+    s = np.linspace(-4, 4, 301)
+    monkeypatch.setattr(mixtures, "BLOCK_ELEMENTS", 2 * len(s) * f.components)  # two of the twelve a block
+    assert np.array_equal(mixtures._density_in_blocks(f, s), density(f, s))
