@@ -174,7 +174,9 @@ def execute(nb: nbformat.NotebookNode, cwd: Path, store_widget_state: bool = Fal
             else:
                 what = str(error)
             raise NotebookFailed(f"cell {running + 1}: {what.strip().splitlines()[0]}") from error
-        except RuntimeError as error:  # jupyter_client's "Kernel died before replying to kernel_info"
+        except RuntimeError as error:
+            if "kernel_info" not in str(error):  # not jupyter_client's "Kernel died before replying to kernel_info"
+                raise
             # nbclient has shut the kernel down already, but leaves its exit hook to do it again
             atexit.unregister(client._cleanup_kernel)
             raise NotebookFailed(f"the kernel did not start: {kernel_error(stderr_path.read_text()) or error}"
