@@ -57,3 +57,18 @@ def test_the_observation_is_the_first_whose_cumulative_probability_exceeds_the_u
         p = MODEL.observation_likelihoods(np.array([si]))[:, 0]
         assert o == min(int(np.searchsorted(np.cumsum(p / p.sum()), ui, side="right")), len(p) - 1)
     assert set(picked) == set(range(len(MODEL.observations))), "every observation should turn up in 500 draws"
+
+
+def test_the_discrete_agents_batched_update_is_the_primers_bayes_rule_run_by_run(agents):
+    from apbi_lite.primer.pomdp import belief_update
+
+    agent = agents["discrete"]()
+    agent.reset(runs=5, steps=1)
+    rng = np.random.default_rng(2)
+    before = rng.dirichlet(np.ones(agent.beliefs.shape[1]), size=5)  # five different grid beliefs
+    agent.beliefs = before.copy()
+    actions, observations = np.array([0, 2, 0, 1, 2]), np.array([1, 0, 3, 2, 1])
+    agent.observe(actions, observations)
+    for i in range(5):
+        np.testing.assert_allclose(agent.beliefs[i], belief_update(agent.pomdp, before[i], int(actions[i]),
+                                                                   int(observations[i])), rtol=1e-12, atol=1e-300)
