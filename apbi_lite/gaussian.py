@@ -18,7 +18,7 @@ SQRT_2PI = float(np.sqrt(2.0 * np.pi))
 def pdf(u, mean, sd):
     """Normal density N(u; mean, sd^2), broadcasting over arrays (Definition 4): the
     arithmetic of exp(-z^2 / 2) / (sd sqrt(2 pi)), z = (u - mean) / sd, in two arrays
-    reused in place rather than one per step (the solvers' largest arrays pass through it)."""
+    reused in place rather than one per step."""
     u, mean, sd = (np.asarray(a, dtype=float) for a in (u, mean, sd))
     z = np.subtract(u, mean, out=np.empty(np.broadcast_shapes(u.shape, mean.shape, sd.shape)))
     z /= sd

@@ -27,6 +27,9 @@ def first_best(scores: ArrayLike, axis: int = -1) -> np.ndarray:
     """The index of the best score along ``axis``, ties within :data:`TIE_TOLERANCE` going
     to the first: ``argmax`` made independent of rounding in the last bits."""
     s = np.asarray(scores, dtype=float)
+    if s.ndim == 1:  # the same comparison in Python floats: the solvers' loops call this for short rows
+        best_one = float(s.max())
+        return np.argmax(s >= best_one - TIE_TOLERANCE * max(1.0, abs(best_one)))  # type: ignore[return-value]
     best = s.max(axis=axis, keepdims=True)
     return np.argmax(s >= best - _slack(best), axis=axis)
 

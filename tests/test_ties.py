@@ -40,6 +40,18 @@ def test_first_best_gives_a_tie_to_the_first_and_a_real_difference_to_the_larger
     assert list(ties.first_best(np.array([[0.0, 1.0], [2.0, 2.0]]), axis=0)) == [1, 1]
 
 
+def test_a_single_row_is_decided_as_a_row_of_a_table_is():
+    # first_best takes a one-dimensional row in Python floats (the solvers' loops call it
+    # per row); it must choose as the array path does, ties, infinities and NaN included
+    rng = np.random.default_rng(0)
+    rows = [np.round(rng.standard_normal(int(rng.integers(1, 12))), 1) * 10.0 ** int(rng.integers(-3, 4))
+            for _ in range(2000)]
+    rows += [np.array([-np.inf, -np.inf]), np.array([np.inf, 1.0, np.inf]), np.array([1.0, np.nan, 2.0]),
+             np.array([1e6, 1e6 * (1 + 1e-12)]), np.array([-1.95, -1.95 + 4e-16, -3.0])]
+    for row in rows:
+        assert ties.first_best(row) == ties.first_best(row[None, :], axis=1)[0], row
+
+
 def test_reaches_allows_the_tolerance_and_no_more():
     assert ties.reaches(2.0 - 1e-12, 2.0) and ties.reaches(2.0, 2.0) and not ties.reaches(2.0 - 1e-6, 2.0)
     assert list(ties.reaches(np.array([1.0, 0.0]), np.array([1.0 + 1e-13, 1e-3]))) == [True, False]

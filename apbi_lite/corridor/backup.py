@@ -70,6 +70,8 @@ class Projections:
         Kb x L components, of which a localised belief makes most negligible."""
         labels = model.observation_labels
         out = np.zeros((len(model.actions), len(self.alphas.weights), len(model.observations)))
+        alpha_means, alpha_variances = self.alphas.means, self.alphas.variances
+        alpha_weights = self.alphas.weights / gaussian.SQRT_2PI  # the normal density's constant, out of the sum
         for a, (shift, variance) in enumerate(zip(model.shifts, model.transition_variances)):
             seen = product(model.observation_mixture, b.shifted(shift, variance))  # observations vary slowest
             strength, owner = np.abs(seen.weights), np.repeat(labels, b.components)
@@ -77,9 +79,16 @@ class Projections:
             np.maximum.at(heaviest, owner, strength)
             keep = strength > NEGLIGIBLE * heaviest[owner]
             w, m, v = seen.weights[keep], seen.means[keep], seen.variances[keep]
-            sd = np.sqrt(v[:, None, None] + self.alphas.variances)
-            overlap = gaussian.pdf(m[:, None, None], self.alphas.means, sd)
-            per_component = w[:, None] * np.einsum("njk,jk->nj", overlap, self.alphas.weights)  # (kept, J)
+            # N(m; mean, v + V) for each kept component and alpha component (mean, V), in place in
+            # two arrays (the solver's largest): exp(-(m - mean)^2 / 2 (v + V)) / sqrt(v + V)
+            spread = v[:, None, None] + alpha_variances
+            overlap = m[:, None, None] - alpha_means
+            overlap *= overlap
+            overlap /= spread
+            overlap *= -0.5
+            np.exp(overlap, out=overlap)
+            overlap /= np.sqrt(spread, out=spread)
+            per_component = w[:, None] * np.einsum("njk,jk->nj", overlap, alpha_weights)  # (kept, J)
             np.add.at(out[a].T, owner[keep], per_component)
         return out
 

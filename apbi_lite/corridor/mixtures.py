@@ -149,11 +149,6 @@ def product(f: Mixture, g: Mixture) -> Mixture:
     return Mixture(weights.ravel(), mean.ravel(), np.square(sd).ravel())
 
 
-def gaussian_kl(m1, v1, m2, v2) -> np.ndarray:
-    """KL(N(m1, v1) || N(m2, v2)) for one-dimensional Gaussians, broadcasting."""
-    return 0.5 * (np.log(v2 / v1) + (v1 + (m1 - m2) ** 2) / v2 - 1.0)
-
-
 def _moments(weights: np.ndarray, f: Mixture, labels: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
     """Moment-matched mean and variance of each of ``k`` clusters, components weighted
     by ``weights`` (non-negative); an empty cluster gets NaN."""
@@ -164,17 +159,31 @@ def _moments(weights: np.ndarray, f: Mixture, labels: np.ndarray, k: int) -> tup
     return mean, second - mean ** 2
 
 
-def _spread(f: Mixture, strength: np.ndarray, k: int) -> np.ndarray:
+def _divergences(f: Mixture, log_variances: np.ndarray, means: np.ndarray, variances: np.ndarray) -> np.ndarray:
+    """KL(N(m_i, v_i) || N(m_c, v_c)) = (log(v_c / v_i) + (v_i + (m_i - m_c)^2) / v_c - 1) / 2
+    for every component i of f (one-dimensional) and cluster c of ``means``, ``variances``:
+    shape (f.components, clusters). ``log_variances`` is log v_i, taken once per
+    :func:`compress`, whose loops call this; each step is done in place."""
+    out = f.means[:, None] - means
+    out *= out
+    out += f.variances[:, None]
+    out /= variances
+    out += np.log(variances) - 1.0 - log_variances[:, None]
+    out *= 0.5
+    return out
+
+
+def _spread(f: Mixture, strength: np.ndarray, k: int, log_variances: np.ndarray) -> np.ndarray:
     """``k`` starting components, spread out: the heaviest, then each time the one whose
     |weight| times KL divergence to the nearest chosen one is largest (a deterministic
     k-means++ seeding: seeded with the k heaviest alone, the clusters crowd where the
     weights are large and leave whole regions of f to one broad cluster)."""
     chosen = [int(first_best(strength))]
-    nearest = gaussian_kl(f.means, f.variances, f.means[chosen[0]], f.variances[chosen[0]])
+    nearest = _divergences(f, log_variances, f.means[chosen], f.variances[chosen])[:, 0]
     for _ in range(k - 1):
         i = int(first_best(strength * nearest))
         chosen.append(i)
-        nearest = np.minimum(nearest, gaussian_kl(f.means, f.variances, f.means[i], f.variances[i]))
+        np.minimum(nearest, _divergences(f, log_variances, f.means[[i]], f.variances[[i]])[:, 0], out=nearest)
     return np.array(chosen)
 
 
@@ -210,12 +219,13 @@ def compress(f: Mixture, k: int, iterations: int = COMPRESS_ITERATIONS,
     f = Mixture(f.weights[keep], f.means[keep], f.variances[keep])
     if f.components <= k:
         return f
-    strength = np.abs(f.weights)
-    centre = _spread(f, strength, k)
+    strength, log_variances = np.abs(f.weights), np.log(f.variances)
+    centre = _spread(f, strength, k, log_variances)
     mean, var = f.means[centre], f.variances[centre]
     labels = np.full(f.components, -1)
     for _ in range(iterations):
-        new = first_best(-gaussian_kl(f.means[:, None], f.variances[:, None], mean[None], var[None]), axis=1)
+        distances = _divergences(f, log_variances, mean, var)
+        new = first_best(np.negative(distances, out=distances), axis=1)
         if np.array_equal(new, labels):
             break
         labels = new

@@ -64,6 +64,29 @@ def test_product_is_the_pointwise_product_and_shift_is_the_convolution():
         assert float(density(moved, x)) == pytest.approx(numeric, rel=1e-6, abs=1e-12)
 
 
+def test_the_divergences_compression_clusters_by_are_kl_by_integration():
+    # KL(p || q) = integral p log(p / q): the closed form compress uses, in place and with
+    # f's log-variances given, against the integral itself; a KL with the arguments
+    # swapped (q || p) differs from it where the variances differ, and is rejected
+    f = mixture(np.ones(3), [-1.0, 0.5, 4.0], [0.3, 2.0, 1.0])
+    means, variances = np.array([0.0, 3.0]), np.array([1.5, 0.2])
+    table = mixtures._divergences(f, np.log(f.variances), means, variances)
+    assert table.shape == (3, 2)
+
+    def kl(m1, v1, m2, v2):
+        def log_normal(s, m, v):  # written out: a density far in its tail underflows to 0
+            return -0.5 * np.log(2 * np.pi * v) - (s - m) ** 2 / (2 * v)
+
+        p = mixture([1.0], [m1], [v1])
+        return quad(lambda s: float(density(p, s)) * (log_normal(s, m1, v1) - log_normal(s, m2, v2)),
+                    m1 - 30 * np.sqrt(v1), m1 + 30 * np.sqrt(v1), limit=400)[0]
+
+    numeric = np.array([[kl(m, v, mc, vc) for mc, vc in zip(means, variances)] for m, v in zip(f.means, f.variances)])
+    swapped = np.array([[kl(mc, vc, m, v) for mc, vc in zip(means, variances)] for m, v in zip(f.means, f.variances)])
+    assert np.allclose(table, numeric, rtol=1e-7, atol=1e-10)
+    assert not np.allclose(table, swapped, rtol=1e-2)
+
+
 def test_compression_keeps_the_signed_total_and_at_most_k_components():
     f = random_mixture(200, signed=True)
     for k in (1, 5, 20):
