@@ -215,7 +215,10 @@ class LabPage:
         the list of what goes wrong from now on."""
         self.problems.clear()
         self.close_notebooks()
-        self.page.evaluate("(name) => jupyterapp.commands.execute('docmanager:open', {path: name})", name)
+        # the command's value, the notebook's widget, is left in the page: returned, playwright
+        # would serialise its whole object graph (megabytes) to Python
+        self.page.evaluate("async (name) => { await jupyterapp.commands.execute('docmanager:open', {path: name}); }",
+                           name)
         self.page.wait_for_function("""(name) => {
           const w = jupyterapp.shell.currentWidget;
           return w && w.context && w.context.path === name && w.sessionContext && w.sessionContext.session
@@ -278,9 +281,11 @@ def run_cells(page, start: int, end: int, timeout_s: float = RUN_TIMEOUT_S) -> l
       const busy = w.sessionContext.session.kernel.status !== 'idle';
       const pending = w.content.widgets.some(c => c.model.type === 'code' && c.promptNode
                                                  && c.promptNode.textContent.includes('*'));
-      const failed = cells.some(c => c.toJSON().outputs.some(o => o.output_type === 'error'));
+      // read from the output models: a cell's toJSON() would copy its figures every poll
+      const failed = cells.some(c => Array.from({length: c.outputs.length}, (_, k) => c.outputs.get(k).type)
+                                           .includes('error'));
       return !busy && !pending && (failed || cells.every(c => c.executionCount !== null));
-    }""", arg=[start, end], timeout=timeout_s * 1000, polling=500)
+    }""", arg=[start, end], timeout=timeout_s * 1000, polling=100)
     return page.evaluate(CELLS_JS)
 
 
@@ -323,22 +328,35 @@ WIDGETS_JS = """(cells) => cells.map(i => {
     figure: area.querySelectorAll('img, canvas').length > 0};
 })"""
 
-#: What an explorer shows, as a string that changes when it redraws: its images and
+#: What an explorer shows, as a short string that changes when it redraws: its images and
 #: canvases, else its text: the outputs with no controls, and in an output with controls
 #: its HTML widgets' text (notebook 07's status line: its 3-D view is meshcat's, in an
-#: iframe of another origin), the controls' labels and readouts left out.
+#: iframe of another origin), the controls' labels and readouts left out. The kind, then
+#: the content's length and a 53-bit hash of it (cyrb53): the content itself, images as
+#: data URLs, ran to megabytes a call, and carrying them to Python and back cost more
+#: than the rest of the test's own work.
 FIGURE_JS = """(i) => {
+  const hash = (s) => {
+    let h1 = 0xdeadbeef, h2 = 0x41c6ce57;
+    for (let k = 0; k < s.length; k++) {
+      const c = s.charCodeAt(k);
+      h1 = Math.imul(h1 ^ c, 2654435761); h2 = Math.imul(h2 ^ c, 1597334677);
+    }
+    h1 = Math.imul(h1 ^ (h1 >>> 16), 2246822507) ^ Math.imul(h2 ^ (h2 >>> 13), 3266489909);
+    h2 = Math.imul(h2 ^ (h2 >>> 16), 2246822507) ^ Math.imul(h1 ^ (h1 >>> 13), 3266489909);
+    return s.length + '/' + (4294967296 * (2097151 & h2) + (h1 >>> 0));
+  };
   const node = jupyterapp.shell.currentWidget.content.widgets[i].node;
   const area = node.querySelector('.jp-Cell-outputArea');
   const drawn = c => { try { return c.toDataURL(); } catch (e) { return ''; } };
   const pictures = Array.from(area.querySelectorAll('img')).map(e => e.src)
     .concat(Array.from(area.querySelectorAll('canvas')).map(drawn));
-  if (pictures.length) return 'figure:' + pictures.join('|');
+  if (pictures.length) return 'figure:' + hash(pictures.join('|'));
   const text = Array.from(area.querySelectorAll('.jp-OutputArea-output'))
     .map(o => o.querySelector('.widget-slider, .widget-hslider, .widget-dropdown')
       ? Array.from(o.querySelectorAll('.widget-html-content')).map(h => h.innerText).join('\\n')
       : o.innerText).join('\\n');
-  return 'text:' + text;
+  return 'text:' + hash(text);
 }"""
 
 
@@ -490,7 +508,8 @@ def test_make_lab_binds_this_machine_only_and_allows_root_only_as_root():
 
 def test_the_checks_see_a_failing_cell_and_a_figure_that_does_not_redraw(lab, lab_page, monkeypatch):
     """The test's own machinery on a notebook made to fail: one explorer redraws, one keeps
-    its figure whatever the slider says, and the last cell raises."""
+    its figure whatever the slider says, and a cell raises, so that the one after it never
+    runs (the run is over at the error, not at the timeout)."""
     monkeypatch.setattr(sys.modules[__name__], "REDRAW_TIMEOUT_S", 5)
     explorer = """import ipywidgets as widgets
 import matplotlib.pyplot as plt
@@ -508,13 +527,15 @@ def explorer(follows):
     draw()
     display(widgets.VBox([slider, out]))"""
     cells = [nbformat.v4.new_code_cell(explorer), nbformat.v4.new_code_cell("explorer(True)"),
-             nbformat.v4.new_code_cell("explorer(False)"), nbformat.v4.new_code_cell("1 / 0")]
+             nbformat.v4.new_code_cell("explorer(False)"), nbformat.v4.new_code_cell("1 / 0"),
+             nbformat.v4.new_code_cell("'never run'")]
     kernel = {"kernelspec": {"name": "python3", "display_name": "Python 3", "language": "python"}}
     nbformat.write(nbformat.v4.new_notebook(cells=cells, metadata=kernel), lab.folder / "zz_made_to_fail.ipynb")
     page, _ = lab_page.open("zz_made_to_fail.ipynb")
     try:
-        ran = run_all(page)
+        ran = run_all(page)  # over at the error: else it would wait out RUN_TIMEOUT_S and fail
         assert [e for c in ran for e in c["errors"]] == ["ZeroDivisionError: division by zero"]
+        assert ran[-1]["count"] is None
         drawn = page.evaluate(WIDGETS_JS, [1, 2])
         assert [(w["drawn"], w["sliders"], w["figure"], w["broken"]) for w in drawn] == [(1, 1, True, [])] * 2
         assert redraws(page, 1, partial(move_slider, page, 1, 0)) < REDRAW_TIMEOUT_S
