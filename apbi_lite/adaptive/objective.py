@@ -151,11 +151,16 @@ def draw_mixture(u_pick: np.ndarray, u_draw: np.ndarray, weights: np.ndarray, me
 
 def mixture_log_density(x: np.ndarray, weights: np.ndarray, means: np.ndarray, sds: np.ndarray,
                         lo: float, hi: float) -> np.ndarray:
-    """log of the density ``draw_mixture`` samples from, at x (..., k)."""
-    z = (x[..., :, None] - means[..., None, :]) / sds[..., None, :]
+    """log of the density ``draw_mixture`` samples from, at x (..., k): the log-sum-exp of
+    log w_j - log s_j - log mass_j - log sqrt(2 pi) - z^2 / 2, in one array rewritten in place."""
     mass = ndtr((hi - means) / sds) - ndtr((lo - means) / sds)
     with np.errstate(divide="ignore"):
-        log_terms = (np.log(weights) - np.log(sds) - np.log(np.maximum(mass, 1e-300)) - _LOG_SQRT_2PI)[..., None, :] \
-            - 0.5 * z * z
+        constant = np.log(weights) - np.log(sds) - np.log(np.maximum(mass, 1e-300)) - _LOG_SQRT_2PI
+    z = np.subtract(x[..., :, None], means[..., None, :])
+    z /= sds[..., None, :]
+    terms = np.multiply(0.5, z)
+    terms *= z
+    log_terms = np.subtract(constant[..., None, :], terms, out=terms)
     top = log_terms.max(axis=-1)
-    return top + np.log(np.exp(log_terms - top[..., None]).sum(axis=-1))
+    log_terms -= top[..., None]
+    return top + np.log(np.exp(log_terms, out=log_terms).sum(axis=-1))

@@ -153,16 +153,23 @@ def search_belief(problem: AxisProblem, budget: int, uniforms: np.ndarray, kerne
     sizes = round_sizes(budget, math.ceil(budget / 2), 5)
     lo, hi = problem.lo, problem.hi
     k = sizes[0]
-    log_q = np.empty((len(uniforms), budget))  # log q of each point evaluated, as rec holds them
+    seeds = len(uniforms)
+    log_q = np.empty((seeds, budget))  # log q of each point evaluated, as rec holds them
     x, log_q[:, :k] = _belief_draws(problem, uniforms[:, :k])
     rec.evaluate(x)
     start, width = k, 2.0 * float(problem.belief_sds.min())
+    # The points that can still be among the heaviest, in the order evaluated: the last
+    # round's heaviest and the points drawn since (a point that was not among them never
+    # will be: as many earlier points outweigh it). Ranking these alone gives the ranking
+    # of every point so far, ties included, without sorting all of them every round.
+    contenders = np.broadcast_to(np.arange(k), (seeds, k))
     for k in sizes[1:]:
         width /= 2.0
         pts, log_v = rec.so_far()
-        log_w = log_v - log_q[:, :start]
-        heaviest = _top(log_w, min(kernels, log_w.shape[-1]))
-        pts, log_w = np.take_along_axis(pts, heaviest, axis=-1), np.take_along_axis(log_w, heaviest, axis=-1)
+        log_w = np.take_along_axis(log_v, contenders, axis=-1) - np.take_along_axis(log_q, contenders, axis=-1)
+        ranked = _top(log_w, min(kernels, log_w.shape[-1]))
+        heaviest, log_w = np.take_along_axis(contenders, ranked, axis=-1), np.take_along_axis(log_w, ranked, axis=-1)
+        pts = np.take_along_axis(pts, heaviest, axis=-1)
         top = log_w.max(axis=-1, keepdims=True)
         w = np.exp(log_w - np.where(np.isfinite(top), top, 0.0))
         w = np.where(w.sum(axis=-1, keepdims=True) > 0, w, 1.0)  # every ratio underflowed: choose all alike
@@ -172,6 +179,8 @@ def search_belief(problem: AxisProblem, budget: int, uniforms: np.ndarray, kerne
         x = draw_mixture(u[..., 0], u[..., 1], w, pts, kernel, lo, hi)
         log_q[:, start:start + k] = mixture_log_density(x, w, pts, kernel, lo, hi)
         rec.evaluate(x)
+        drawn = np.broadcast_to(np.arange(start, start + k), (seeds, k))
+        contenders = np.concatenate([np.sort(heaviest, axis=-1), drawn], axis=-1)
         start += k
     return rec.trace()
 
