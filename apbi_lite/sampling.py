@@ -9,7 +9,9 @@ study of Table 2 relies on this).
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
+from functools import lru_cache
+from typing import Any
 
 import numpy as np
 
@@ -57,7 +59,7 @@ def uniform_samples(task: Task, n: int, seeds: Iterable[int] | int, reading: Rea
     bounds = sample_bounds(task, reading)
     sets = 1 if reading.sample_sets == "shared" else len(task.axes)
     lo, hi = bounds[:sets, 0], bounds[:sets, 1]
-    draws = np.stack([np.random.default_rng(s).uniform(lo, hi, size=(n, sets)) for s in seed_values])
+    draws = np.stack([rng.uniform(lo, hi, size=(n, sets)) for rng in seeded(seed_values)])
     draws = np.moveaxis(draws, -1, 0)  # (sets, seeds, n): sample k of a seed is the same for any n > k
     if reading.rounding == "1mm":
         draws = round_to_mm(draws, bounds[:sets])
@@ -90,6 +92,24 @@ def check_counts(counts: Iterable[int], field: str = "samples") -> list[int]:
     if not out:
         raise InputError(field, "needs at least one count")
     return out
+
+
+@lru_cache(maxsize=8192)
+def _starting_state(seed: int) -> Any:  # numpy's PCG64 state, a dict
+    """The state ``numpy.random.default_rng(seed)`` starts in (its PCG64 bit generator's)."""
+    return np.random.PCG64(seed).state
+
+
+def seeded(seeds: Iterable[int]) -> Iterator[np.random.Generator]:
+    """For each seed s, a generator giving exactly the stream of ``numpy.random.default_rng(s)``:
+    one generator, put back into each seed's starting state (kept per seed) rather than
+    seeded anew, which cost more than the draws of a study that runs a thousand seeds at
+    each of dozens of counts. Draw from each before taking the next: it is the same object."""
+    bits = np.random.PCG64(0)
+    rng = np.random.Generator(bits)
+    for s in seeds:
+        bits.state = _starting_state(int(s))
+        yield rng
 
 
 def check_seed(seed) -> int:

@@ -9,7 +9,7 @@ from scipy import integrate, stats
 from apbi_lite import gaussian
 from apbi_lite.errors import InputError
 from apbi_lite.readings import DEFAULT, Reading
-from apbi_lite.sampling import sampling_boundary, uniform_samples
+from apbi_lite.sampling import sampling_boundary, seeded, uniform_samples
 from apbi_lite.task import load_task, paper_task, task_from_dict
 
 
@@ -96,6 +96,15 @@ def test_samples_are_nested_across_counts_and_seeded():
     np.testing.assert_array_equal(small[0], large[0][:, :54])
     np.testing.assert_array_equal(uniform_samples(paper_task(), 20, 3)[0], small[0][0, :20])
     assert not np.array_equal(small[0][0], small[0][1])
+
+
+def test_seeded_generators_draw_what_default_rng_of_each_seed_draws():
+    # the streams the recorded studies were made with: one generator restored to each
+    # seed's starting state, seeds repeated, large and in any order, after draws of any size
+    seeds = [0, 7, 7, 2 ** 63, 3, 0]
+    sizes = [(3, 30, 2), (5,), (2, 400), (1,), (3, 1), (7, 7)]
+    for rng, s, size in zip(seeded(seeds), seeds, sizes):
+        np.testing.assert_array_equal(rng.random(size), np.random.default_rng(s).random(size))
 
 
 def test_a_negative_seed_is_an_input_error():

@@ -30,6 +30,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..readings import Reading
+from ..sampling import seeded
 from ..task import Task
 from .objective import axis_problems
 
@@ -49,21 +50,15 @@ def unit_design(design: str, n: int, seeds: Iterable[int], n_axes: int) -> np.nd
     Sobol' engine seeded with s (``sobol``) alone, so a seed's points do not depend on
     the seeds beside it."""
     design = check_design(design)
-    rows = []
-    for s in seeds:
-        if design == "sobol":
-            from scipy.stats import qmc  # scipy.stats is slow to import: only when used
+    if design == "sobol":
+        from scipy.stats import qmc  # scipy.stats is slow to import: only when used
 
-            with warnings.catch_warnings():  # n need not be a power of 2 here: the prefix is still the sequence's
-                warnings.simplefilter("ignore", UserWarning)
-                rows.append(qmc.Sobol(d=n_axes, scramble=True, seed=int(s)).random(n).T)
-            continue
-        rng = np.random.default_rng(int(s))
-        if design == "stratified":
-            rows.append((np.arange(n) + rng.random((n_axes, n))) / n)
-        else:
-            rows.append((np.arange(n) / n + rng.random((n_axes, 1))) % 1.0)
-    return np.stack(rows)
+        with warnings.catch_warnings():  # n need not be a power of 2 here: the prefix is still the sequence's
+            warnings.simplefilter("ignore", UserWarning)
+            return np.stack([qmc.Sobol(d=n_axes, scramble=True, seed=int(s)).random(n).T for s in seeds])
+    if design == "stratified":
+        return np.stack([(np.arange(n) + rng.random((n_axes, n))) / n for rng in seeded(seeds)])
+    return np.stack([(np.arange(n) / n + rng.random((n_axes, 1))) % 1.0 for rng in seeded(seeds)])
 
 
 def design_picks(task: Task, design: str, counts: Iterable[int], seeds: Iterable[int],

@@ -14,7 +14,7 @@ import numpy as np
 from ..exact import closed_form
 from ..readings import DEFAULT, Reading
 from ..results import CountStats, Solution, Study
-from ..sampling import SEED_BLOCK, check_counts, check_sample_count, check_seed, seed_list, uniform_samples
+from ..sampling import SEED_BLOCK, check_counts, check_sample_count, check_seed, seed_list, seeded, uniform_samples
 from ..task import Task, paper_task
 from .designs import check_design, design_picks
 from .objective import axis_problems
@@ -29,8 +29,7 @@ UNIFORMS_PER_EVALUATION = 2
 def seed_uniforms(seeds: Iterable[int], n_axes: int, budget: int) -> np.ndarray:
     """Every random number the searches use: (seeds, axes, budget, 2), seed s's rows
     from ``default_rng(s)`` alone."""
-    return np.stack([np.random.default_rng(int(s)).random((n_axes, budget, UNIFORMS_PER_EVALUATION))
-                     for s in seeds])
+    return np.stack([rng.random((n_axes, budget, UNIFORMS_PER_EVALUATION)) for rng in seeded(seeds)])
 
 
 @dataclass
