@@ -174,9 +174,10 @@ class OpenedPage:
     fonts: tuple[str, ...]  # an explorer label's font and the prose's (empty without an explorer)
 
 
-def read_book_page(page, problems: list[str]) -> OpenedPage:
-    """Read a page opened by ``open_offline``, then close it (notebook 07's animated scene
-    would otherwise go on drawing for the rest of the run)."""
+def read_book_page(browser, path: Path) -> OpenedPage:
+    """Open ``path`` offline, read it, close it (notebook 07's animated scene would
+    otherwise go on drawing for the rest of the run)."""
+    page, problems = open_offline(browser, path, settle_ms=1000)
     try:
         fonts = page.evaluate("""() => {
             const label = document.querySelector('.apbi-explorer label');
@@ -195,19 +196,11 @@ def read_book_page(page, problems: list[str]) -> OpenedPage:
         page.context.close()
 
 
-#: How long every page of the book is left open after its load and its math (ms), for
-#: scripts that start later to show their errors.
-SETTLE_MS = 1000
-
-
 @pytest.fixture(scope="session")
 def book_pages(built_book, browser):
     """Every page of the book opened offline once and read, by file name (``OpenedPage``):
-    the book's browser tests check these, instead of each opening every page again. The
-    pages are all opened, left SETTLE_MS together, then read: one wait, not one a page."""
-    opened = {path.name: open_offline(browser, path) for path in sorted(built_book.glob("*.html"))}
-    next(iter(opened.values()))[0].wait_for_timeout(SETTLE_MS)
-    return {name: read_book_page(page, problems) for name, (page, problems) in opened.items()}
+    the book's browser tests check these, instead of each opening every page again."""
+    return {path.name: read_book_page(browser, path) for path in sorted(built_book.glob("*.html"))}
 
 
 #: Every URL but a file's. A pattern, not a predicate: playwright matches a pattern in its

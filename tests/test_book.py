@@ -25,7 +25,7 @@ import nbformat
 import pytest
 
 from apbi_lite import book
-from tests.conftest import SETTLE_MS, free_port, open_offline, wait_for_server
+from tests.conftest import free_port, open_offline, wait_for_server
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -33,7 +33,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def open_page(browser, path: Path):
     """A page opened offline (tests/conftest.py), once its widget renderer, which starts
     after the load, has run; the page and what went wrong."""
-    return open_offline(browser, path, settle_ms=SETTLE_MS)
+    return open_offline(browser, path, settle_ms=1000)
 
 
 def test_the_book_has_a_contents_page_listing_every_notebook(built_book):
