@@ -159,9 +159,9 @@ def search_belief(problem: AxisProblem, budget: int, uniforms: np.ndarray, kerne
     rec.evaluate(x)
     start, width = k, 2.0 * float(problem.belief_sds.min())
     # The points that can still be among the heaviest, in the order evaluated: the last
-    # round's heaviest and the points drawn since (a point that was not among them never
-    # will be: as many earlier points outweigh it). Ranking these alone gives the ranking
-    # of every point so far, ties included, without sorting all of them every round.
+    # round's heaviest and the points drawn since. A point left out of the heaviest never
+    # returns (``kernels`` earlier points outweigh it, or tie it and come first), so
+    # ranking these alone gives the ranking of every point so far, ties included.
     contenders = np.broadcast_to(np.arange(k), (seeds, k))
     for k in sizes[1:]:
         width /= 2.0
