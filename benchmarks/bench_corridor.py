@@ -14,7 +14,8 @@ from apbi_lite.corridor.mixtures import inner_table, quadrature_inner
 from apbi_lite.corridor.model import corridor
 from apbi_lite.corridor.perseus import solve
 from apbi_lite.corridor.simulate import gather_beliefs
-from apbi_lite.primer.pomdp import perseus, value
+from apbi_lite.primer.model import value
+from apbi_lite.primer.point_based import perseus
 from benchmarks.timing import best_of
 
 BELIEFS, STAGES = 100, 40

@@ -12,7 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from apbi_lite.primer.pomdp import exact_value_iteration, pbvi, policy_tree_count, tiger, two_state_beliefs, value
+from apbi_lite.primer.model import tiger, two_state_beliefs, value
+from apbi_lite.primer.point_based import pbvi
+from apbi_lite.primer.value_iteration import exact_value_iteration, policy_tree_count
 from benchmarks.timing import best_of
 from tests.primer.test_pomdp import pomdp_py_tiger
 

@@ -21,8 +21,9 @@ matplotlib.use("Agg")
 
 from apbi_lite.adaptive.plots import rounds_explorer  # noqa: E402
 from apbi_lite.convergence.plots import reading_explorer, sample_explorer  # noqa: E402
+from apbi_lite.primer.model import tiger  # noqa: E402
 from apbi_lite.primer.plots import alpha_belief_explorer  # noqa: E402
-from apbi_lite.primer.pomdp import exact_horizons, tiger  # noqa: E402
+from apbi_lite.primer.value_iteration import exact_horizons  # noqa: E402
 from apbi_lite.task import paper_task  # noqa: E402
 from apbi_lite.walkthrough.plots import belief_reward_value_explorer, policy_tree_explorer  # noqa: E402
 from apbi_lite.widgets import Explorer  # noqa: E402

@@ -14,7 +14,9 @@ from apbi_lite.corridor.discretise import grid, grid_beliefs, grid_model
 from apbi_lite.corridor.mixtures import Mixture
 from apbi_lite.corridor.model import corridor
 from apbi_lite.corridor.perseus import solve
-from apbi_lite.primer.pomdp import exact_value_iteration, pbvi, perseus, tiger, two_state_beliefs, value
+from apbi_lite.primer.model import tiger, two_state_beliefs, value
+from apbi_lite.primer.point_based import pbvi, perseus
+from apbi_lite.primer.value_iteration import exact_value_iteration
 
 #: Relative noise of the size rounding leaves in a sum of products.
 LAST_BITS = 1e-15

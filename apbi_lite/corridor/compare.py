@@ -17,7 +17,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from ..primer.pomdp import StageRecord, perseus_run, value
+from ..primer.model import value
+from ..primer.point_based import StageRecord, perseus_run
 from .discretise import GRID_POINTS, grid, grid_beliefs, grid_model, open_grid_model
 from .mixtures import COMPRESSIONS, Mixture, inner_table, quadrature_inner
 from .model import Corridor

@@ -1,4 +1,4 @@
-"""The corridor on a grid, as the primer's :class:`~apbi_lite.primer.pomdp.DiscretePOMDP`:
+"""The corridor on a grid, as the primer's :class:`~apbi_lite.primer.model.DiscretePOMDP`:
 the cross-check for the continuous solver.
 
 n evenly spaced states over the bounds (the ends included). Each function is evaluated
@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from ..primer.pomdp import DiscretePOMDP
+from ..primer.model import DiscretePOMDP
 from .mixtures import Mixture, density
 from .model import Corridor
 

@@ -1,7 +1,7 @@
 """Perseus over a belief set with Gaussian-mixture alpha-functions (Porta et al. 2006).
 
 The same randomized stage and outer loop as the discrete solver's
-(:func:`apbi_lite.primer.pomdp.perseus_stage`, :func:`~apbi_lite.primer.pomdp.perseus_loop`),
+(:func:`apbi_lite.primer.point_based.perseus_stage`, :func:`~apbi_lite.primer.point_based.perseus_loop`),
 with :func:`apbi_lite.corridor.backup.point_backup` as the backup. It starts from one
 very broad negative Gaussian below min r / (1 - gamma) over the corridor. Unlike the
 discrete solver's, the backups are compressed, so neither classic guarantee carries
@@ -21,7 +21,7 @@ import numpy as np
 
 from .. import gaussian
 from ..errors import InputError
-from ..primer.pomdp import StageRecord, perseus_loop, perseus_stage
+from ..primer.point_based import StageRecord, perseus_loop, perseus_stage
 from .backup import AlphaSet, point_backup, project
 from .mixtures import COMPRESSIONS, Mixture, inner, mixture, padded
 from .model import Corridor

@@ -23,7 +23,7 @@ from typing import Protocol
 
 import numpy as np
 
-from ..primer.pomdp import DiscretePOMDP
+from ..primer.model import DiscretePOMDP
 from ..ties import first_best
 from .backup import AlphaSet
 from .belief import BELIEF_COMPONENTS, update

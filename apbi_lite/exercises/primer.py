@@ -6,7 +6,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..primer.pomdp import DiscretePOMDP, belief_update, tiger
+from ..primer.model import DiscretePOMDP, belief_update, tiger
 from .checking import Feedback, first_mistake, run_check
 
 BeliefUpdate = Callable[[DiscretePOMDP, np.ndarray, int, int], np.ndarray]
@@ -45,7 +45,7 @@ SHAPES = ("the shapes do not fit: b is (states,) = {b}, model.T[a] is T[a, s, s'
 
 def check_belief_update(answer: BeliefUpdate) -> Feedback:
     """Check ``answer(model, b, a, o)``, which should return b_o^a as an array, against
-    :func:`apbi_lite.primer.pomdp.belief_update` on Tiger and on a three-state model."""
+    :func:`apbi_lite.primer.model.belief_update` on Tiger and on a three-state model."""
     tiger_model, drifting = tiger(), _drifting_model()
     cases = [
         ("Tiger, b = (0.5, 0.5), listen, hear-left", tiger_model, np.array([0.5, 0.5]), 2, 0),

@@ -1,2 +1,3 @@
-"""Notebook 01, the POMDP primer: the Tiger problem, the Bayes belief update, exact value
-iteration and PBVI (``pomdp``), with their tables (``tables``) and figures (``plots``)."""
+"""Notebook 01, the POMDP primer: the Tiger problem and Bayes' belief update (``model``),
+exact value iteration (``value_iteration``), PBVI and Perseus (``point_based``), with their
+tables (``tables``) and figures (``plots``)."""

@@ -1,6 +1,7 @@
 """Figures for notebook 01 (the POMDP primer): two-state beliefs on the simplex and
 alpha-vectors as lines over b(s_0), for exact value iteration and PBVI. The ideas are in
-:mod:`apbi_lite.primer.pomdp`; this is only how they are shown."""
+:mod:`~apbi_lite.primer.model`, :mod:`~apbi_lite.primer.value_iteration` and
+:mod:`~apbi_lite.primer.point_based`; this is only how they are shown."""
 
 from __future__ import annotations
 
@@ -9,9 +10,8 @@ import numpy as np
 
 from .. import widgets
 from ..errors import InputError
-from .pomdp import (
+from .model import (
     DiscretePOMDP,
-    PBVIComparison,
     belief_update,
     observation_probabilities,
     require_two_states,
@@ -19,6 +19,7 @@ from .pomdp import (
     uniform_belief,
     value,
 )
+from .point_based import PBVIComparison
 from .tables import belief_text
 
 #: One colour per action index, the same in every figure.
@@ -95,7 +96,7 @@ def plot_point_based(ax: plt.Axes, model: DiscretePOMDP, exact: np.ndarray, poin
 def plot_horizons(model: DiscretePOMDP, steps: list[tuple[np.ndarray, np.ndarray]],
                   ylim: tuple[float, float] = (-30, 15)) -> plt.Figure:
     """One panel of :func:`plot_alpha_vectors` per horizon of
-    :func:`apbi_lite.primer.pomdp.exact_horizons`, side by side on a shared value axis."""
+    :func:`apbi_lite.primer.value_iteration.exact_horizons`, side by side on a shared value axis."""
     fig, axes = plt.subplots(1, len(steps), figsize=(4 * len(steps), 4), sharey=True, squeeze=False)
     for h, (ax, (alphas, actions)) in enumerate(zip(axes[0], steps), start=1):
         plot_alpha_vectors(ax, model, alphas, actions, f"horizon {h}: {len(alphas)} alpha-vectors")

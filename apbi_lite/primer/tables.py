@@ -1,26 +1,16 @@
 """Text tables for notebook 01 (the POMDP primer): the model's arrays, a belief history,
 exact value iteration horizon by horizon, and PBVI against it. The ideas are in
-:mod:`apbi_lite.primer.pomdp`; this only computes and prints what the tables show.
+:mod:`~apbi_lite.primer.model`, :mod:`~apbi_lite.primer.value_iteration` and
+:mod:`~apbi_lite.primer.point_based`; this only computes and prints what the tables show.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .pomdp import (
-    DiscretePOMDP,
-    belief_set_density,
-    exact_value_iteration,
-    expand_beliefs,
-    pbvi,
-    pbvi_error_bound,
-    policy_tree_count,
-    require_two_states,
-    two_state_beliefs,
-    uniform_belief,
-    value,
-    value_gap,
-)
+from .model import DiscretePOMDP, require_two_states, two_state_beliefs, uniform_belief, value
+from .point_based import belief_set_density, expand_beliefs, pbvi, pbvi_error_bound
+from .value_iteration import exact_value_iteration, policy_tree_count, value_gap
 
 #: How many evenly spaced beliefs "everywhere on [0, 1]" means in the tables.
 TABLE_GRID_POINTS = 1001
@@ -48,7 +38,7 @@ def belief_text(b: np.ndarray) -> str:
 
 def history_table(model: DiscretePOMDP, history: list[tuple[str, str]], beliefs: np.ndarray,
                   probabilities: np.ndarray) -> str:
-    """Each step of :func:`apbi_lite.primer.pomdp.follow_history`: the action, what was
+    """Each step of :func:`apbi_lite.primer.model.follow_history`: the action, what was
     heard, its probability Pr(o | a, b) and the first state's belief afterwards."""
     first = f"b({model.states[0]})"
     lines = [f"{'action':>10} {'heard':>10} {'Pr(o | a, b)':>13}   {first}",
@@ -60,7 +50,7 @@ def history_table(model: DiscretePOMDP, history: list[tuple[str, str]], beliefs:
 
 def horizon_table(model: DiscretePOMDP, steps: list[tuple[np.ndarray, np.ndarray]],
                   b: np.ndarray | None = None) -> str:
-    """Per horizon of :func:`apbi_lite.primer.pomdp.exact_horizons`: the vectors kept, the
+    """Per horizon of :func:`apbi_lite.primer.value_iteration.exact_horizons`: the vectors kept, the
     policy trees there would be without pruning, the value at ``b`` (the centre of the
     simplex by default) and the first action of the vector best there."""
     b = uniform_belief(model) if b is None else np.asarray(b, dtype=float)
@@ -75,7 +65,7 @@ def pbvi_grid_table(model: DiscretePOMDP, horizon: int, sizes: list[int]) -> str
     """PBVI on ``n`` evenly spaced beliefs, for each n of ``sizes``, against exact value
     iteration: vectors kept, the gap (exact minus PBVI) at the centre and the largest
     on [0, 1], the set's density epsilon_B and PBVI's error bound for it
-    (:func:`~apbi_lite.primer.pomdp.pbvi_error_bound`), and whether PBVI is ever above
+    (:func:`~apbi_lite.primer.point_based.pbvi_error_bound`), and whether PBVI is ever above
     the exact value."""
     require_two_states(model)
     b0, everywhere = uniform_belief(model), two_state_beliefs(np.linspace(0, 1, TABLE_GRID_POINTS))
@@ -95,7 +85,7 @@ def pbvi_grid_table(model: DiscretePOMDP, horizon: int, sizes: list[int]) -> str
 
 def pbvi_expansion_table(model: DiscretePOMDP, horizon: int, rounds: int) -> str:
     """PBVI on the beliefs that 0 .. ``rounds`` rounds of
-    :func:`apbi_lite.primer.pomdp.expand_beliefs` reach from the centre: the set's size, the
+    :func:`apbi_lite.primer.point_based.expand_beliefs` reach from the centre: the set's size, the
     value and gap at the centre, the largest gap on [0, 1], the set's density epsilon_B
     and PBVI's error bound for it, and the points."""
     require_two_states(model)

@@ -10,16 +10,8 @@ from apbi_lite.corridor.compare import Settings, compare, components_study, grid
 from apbi_lite.corridor.discretise import grid, grid_model, open_grid_model
 from apbi_lite.corridor.model import corridor, observation_coverage
 from apbi_lite.corridor.recorded import DEFAULT_RUN
-from apbi_lite.primer.pomdp import (
-    _backups_at,
-    pbvi,
-    perseus,
-    perseus_run,
-    point_backup,
-    tiger,
-    two_state_beliefs,
-    value,
-)
+from apbi_lite.primer.model import tiger, two_state_beliefs, value
+from apbi_lite.primer.point_based import _backups_at, pbvi, perseus, perseus_run, point_backup
 
 MODEL = corridor()
 

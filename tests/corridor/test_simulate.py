@@ -17,7 +17,7 @@ from apbi_lite.corridor.simulate import (
     observe,
     run,
 )
-from apbi_lite.primer.pomdp import perseus_run
+from apbi_lite.primer.point_based import perseus_run
 
 MODEL = corridor()
 
@@ -60,7 +60,7 @@ def test_the_observation_is_the_first_whose_cumulative_probability_exceeds_the_u
 
 
 def test_the_discrete_agents_batched_update_is_the_primers_bayes_rule_run_by_run(agents):
-    from apbi_lite.primer.pomdp import belief_update
+    from apbi_lite.primer.model import belief_update
 
     agent = agents["discrete"]()
     agent.reset(runs=5, steps=1)

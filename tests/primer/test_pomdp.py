@@ -40,25 +40,29 @@ from pomdp_py.utils import templates
 from apbi_lite.errors import InputError
 from apbi_lite.exercises import check_belief_update
 from apbi_lite.primer import plots, tables
-from apbi_lite.primer.pomdp import (
+from apbi_lite.primer.model import (
     DiscretePOMDP,
-    belief_set_density,
     belief_update,
-    exact_backup,
-    exact_horizons,
-    exact_value_iteration,
-    expand_beliefs,
     follow_history,
     observation_probabilities,
+    tiger,
+    two_state_beliefs,
+    value,
+)
+from apbi_lite.primer.point_based import (
+    belief_set_density,
+    expand_beliefs,
     pbvi,
     pbvi_comparison,
     pbvi_error_bound,
     point_backup,
+)
+from apbi_lite.primer.value_iteration import (
+    exact_backup,
+    exact_horizons,
+    exact_value_iteration,
     policy_tree_count,
     prune,
-    tiger,
-    two_state_beliefs,
-    value,
     value_gap,
 )
 
