@@ -17,6 +17,7 @@ from apbi_lite.corridor.simulate import (
     observe,
     run,
 )
+from apbi_lite.primer.model import belief_update
 from apbi_lite.primer.point_based import perseus_run
 
 MODEL = corridor()
@@ -60,8 +61,6 @@ def test_the_observation_is_the_first_whose_cumulative_probability_exceeds_the_u
 
 
 def test_the_discrete_agents_batched_update_is_the_primers_bayes_rule_run_by_run(agents):
-    from apbi_lite.primer.model import belief_update
-
     agent = agents["discrete"]()
     agent.reset(runs=5, steps=1)
     rng = np.random.default_rng(2)
